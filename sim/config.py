@@ -1,0 +1,216 @@
+"""Config schemas of the simulation: the swimmer's body, the water, named poses.
+
+Every default lives in the YAML files of ``sample_configs/``; the schemas here only say what is
+allowed, so a value is never defined in two places. Degrees appear only in these files; the
+rest of :mod:`sim` works in SI units and radians.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from sim import configio
+from sim.configio import Invalid
+
+Positive = Annotated[float, Field(gt=0)]
+Vec3 = tuple[float, float, float]
+PositiveVec3 = tuple[Positive, Positive, Positive]
+
+FLUID_MODELS = ("surface", "thesis")
+FluidModel = Literal["surface", "thesis"]
+VOXELS_MIN, VOXELS_MAX = 1, 32
+
+
+def sample_configs_dir() -> Path:
+    """The folder of shipped configs: ``$STROKELAB_CONFIGS`` or the repository's sample_configs/."""
+    env = os.environ.get("STROKELAB_CONFIGS")
+    return Path(env) if env else Path(__file__).resolve().parents[1] / "sample_configs"
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+# --------------------------------------------------------------------------------------------
+# Swimmer body
+# --------------------------------------------------------------------------------------------
+
+
+class SegmentConfig(_Strict):
+    """One rigid box segment, in the standing pose (x anterior, y left, z up, metres)."""
+
+    parent: str | None = None
+    joint: str | None = None
+    joint_m: Vec3 | None = None
+    bilateral: bool = False
+    mass_fraction: Positive
+    density_kg_m3: Positive
+    size_m: PositiveVec3
+    center_m: Vec3
+    drag_coefficient: Annotated[float, Field(ge=0)]
+
+
+class KeypointConfig(_Strict):
+    segment: str
+    pos_m: Vec3
+    bilateral: bool = False
+
+
+class JointConfig(_Strict):
+    torque_limit_nm: Positive
+    dofs: dict[str, Vec3] = Field(min_length=1)
+
+
+class LungsConfig(_Strict):
+    segment: str
+    exhaled_density_kg_m3: Positive
+
+
+class ControlConfig(_Strict):
+    kp_nm_per_rad_per_kg: Positive
+    kv_nms_per_rad_per_kg: Annotated[float, Field(ge=0)]
+
+
+class SwimmerConfig(_Strict):
+    """``sample_configs/swimmer.yaml``: segments, joints, joint sets, keypoints, gains."""
+
+    height_m: Positive
+    mass_kg: Positive
+    joint_set: str
+    segments: dict[str, SegmentConfig] = Field(min_length=1)
+    lungs: LungsConfig | None = None
+    keypoints: dict[str, KeypointConfig] = Field(default_factory=dict)
+    joints: dict[str, JointConfig] = Field(default_factory=dict)
+    joint_sets: dict[str, dict[str, dict[str, tuple[float, float]]]] = Field(default_factory=dict)
+    control: ControlConfig
+
+    def check(self) -> None:
+        """Cross-field checks: references, one root, mass fractions, ordered limits."""
+        roots = [n for n, s in self.segments.items() if s.parent is None]
+        if len(roots) != 1:
+            raise Invalid(("segments",), f"exactly one segment needs no parent (found {roots})")
+        for name, seg in self.segments.items():
+            loc = ("segments", name)
+            if seg.parent is None:
+                if seg.joint is not None or seg.joint_m is not None:
+                    raise Invalid((*loc, "joint"), "the root segment has no joint")
+                continue
+            if seg.parent not in self.segments:
+                raise Invalid((*loc, "parent"), _unknown("segment", seg.parent, self.segments))
+            if seg.bilateral is False and self.segments[seg.parent].bilateral:
+                raise Invalid((*loc, "parent"), "a central segment cannot hang on a bilateral one")
+            if seg.joint is None or seg.joint_m is None:
+                raise Invalid(loc, "a segment with a parent needs `joint` and `joint_m`")
+            if seg.joint not in self.joints:
+                raise Invalid((*loc, "joint"), _unknown("joint", seg.joint, self.joints))
+        total = sum(s.mass_fraction * (2 if s.bilateral else 1) for s in self.segments.values())
+        if abs(total - 1.0) > 1e-3:
+            raise Invalid(
+                ("segments",),
+                f"mass fractions (bilateral ones counted twice) sum to {total:.4f}, not 1",
+            )
+        for name, kp in self.keypoints.items():
+            if kp.segment not in self.segments:
+                raise Invalid(("keypoints", name, "segment"),
+                              _unknown("segment", kp.segment, self.segments))
+            if kp.bilateral != self.segments[kp.segment].bilateral:
+                raise Invalid(("keypoints", name, "bilateral"),
+                              f"must match segment {kp.segment!r} (bilateral: "
+                              f"{self.segments[kp.segment].bilateral})")
+        if self.lungs is not None:
+            if self.lungs.segment not in self.segments:
+                raise Invalid(("lungs", "segment"),
+                              _unknown("segment", self.lungs.segment, self.segments))
+            inhaled = self.segments[self.lungs.segment].density_kg_m3
+            if self.lungs.exhaled_density_kg_m3 < inhaled:
+                raise Invalid(("lungs", "exhaled_density_kg_m3"),
+                              f"exhaled lungs must be denser than inhaled ({inhaled} kg/m^3)")
+        if self.joint_set not in self.joint_sets:
+            raise Invalid(("joint_set",), _unknown("joint set", self.joint_set, self.joint_sets))
+        used = {s.joint for s in self.segments.values() if s.joint is not None}
+        for set_name, ranges in self.joint_sets.items():
+            for joint, dofs in ranges.items():
+                loc = ("joint_sets", set_name, joint)
+                if joint not in self.joints:
+                    raise Invalid(loc, _unknown("joint", joint, self.joints))
+                for dof, (lo, hi) in dofs.items():
+                    if dof not in self.joints[joint].dofs:
+                        raise Invalid((*loc, dof),
+                                      _unknown(f"degree of freedom of {joint}", dof,
+                                               self.joints[joint].dofs))
+                    if not lo < hi:
+                        raise Invalid((*loc, dof),
+                                      f"lower limit {lo} is not below upper limit {hi}")
+            for joint in sorted(used - ranges.keys()):
+                raise Invalid(("joint_sets", set_name),
+                              f"no ranges for joint {joint!r}; list its degrees of freedom")
+
+    @classmethod
+    def load(cls, path: Path | None = None) -> SwimmerConfig:
+        return configio.load(cls, path or sample_configs_dir() / "swimmer.yaml")
+
+
+def _unknown(kind: str, name: object, known: object) -> str:
+    return f"unknown {kind} {name!r}; known: {', '.join(map(str, known))}"
+
+
+# --------------------------------------------------------------------------------------------
+# Water
+# --------------------------------------------------------------------------------------------
+
+
+class PoolConfig(_Strict):
+    length_m: Positive
+    width_m: Positive
+    depth_m: Positive
+
+
+class ThesisDragConfig(_Strict):
+    drag_coefficient: Annotated[float, Field(ge=0)]
+
+
+class SurfaceDragConfig(_Strict):
+    skin_friction_coefficient: Annotated[float, Field(ge=0)]
+    cover_tolerance_m: Annotated[float, Field(ge=0)]
+
+
+class WaterConfig(_Strict):
+    """``sample_configs/water.yaml``: water, pool, drag model, resolution, time step."""
+
+    water_density_kg_m3: Positive
+    gravity_m_s2: Positive
+    pool: PoolConfig
+    voxels_per_axis: Annotated[int, Field(ge=VOXELS_MIN, le=VOXELS_MAX)]
+    fluid_model: FluidModel
+    thesis_drag: ThesisDragConfig
+    surface_drag: SurfaceDragConfig
+    timestep_s: Annotated[float, Field(gt=0, le=0.05)]
+
+    @classmethod
+    def load(cls, path: Path | None = None) -> WaterConfig:
+        return configio.load(cls, path or sample_configs_dir() / "water.yaml")
+
+
+# --------------------------------------------------------------------------------------------
+# Poses
+# --------------------------------------------------------------------------------------------
+
+
+class PosesConfig(_Strict):
+    """``sample_configs/poses.yaml``: named poses, joint targets in degrees by joint name."""
+
+    poses: dict[str, dict[str, float]]
+
+    @classmethod
+    def load(cls, path: Path | None = None) -> PosesConfig:
+        path = path or sample_configs_dir() / "poses.yaml"
+        data, source = configio.read_yaml(path)
+        # The file is a plain mapping of pose name -> targets; nest it for the schema, and shift
+        # the line index the same way so errors still point at the right lines.
+        lines = {("poses", *k): v for k, v in source.lines.items()}
+        return configio.validate(cls, {"poses": data or {}},
+                                 configio.Source(source.name, lines))

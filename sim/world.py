@@ -1,0 +1,145 @@
+"""The simulated pool: MuJoCo model and data, the water, stepping with divergence checks.
+
+:class:`World` is the one place where a MuJoCo step happens. Each step runs
+``mj_step1`` (positions, velocities), the water kernels on that state (into ``xfrc_applied``),
+then ``mj_step2`` (forces, integration), so the water always acts on the current state.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Mapping
+
+import mujoco
+import numpy as np
+
+from sim.body import Body
+from sim.config import WaterConfig
+from sim.errors import SimulationDiverged
+from sim.mjcf import ROOT_JOINT, build_model
+from sim.water import Water
+
+log = logging.getLogger(__name__)
+
+# Prone: the standing frame turned +90 degrees about y, so the head (z) points along the lane
+# (+x), the front (x) down (-z), the left side (y) stays +y.
+PRONE_QUAT = (math.cos(math.pi / 4), 0.0, math.sin(math.pi / 4), 0.0)
+_DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
+                        mujoco.mjtWarning.mjWARN_BADQPOS)
+
+
+class World:
+    """A swimmer (or any body of boxes) in the pool of ``water``."""
+
+    def __init__(self, body: Body, water: WaterConfig):
+        self.body = body
+        self.water_cfg = water
+        self.model, self.spec = build_model(body, water)
+        self.data = mujoco.MjData(self.model)
+        self.water = Water(self.model, body, water)
+        self.step_count = 0
+        self._root_qpos = self.model.joint(ROOT_JOINT).qposadr[0]
+        self._root_dof = self.model.joint(ROOT_JOINT).dofadr[0]
+        self._act = {self.model.actuator(i).name: i for i in range(self.model.nu)}
+        self._qpos_of = {d.name: self.model.joint(d.name).qposadr[0] for d in body.dofs}
+
+    @property
+    def dt_s(self) -> float:
+        return float(self.model.opt.timestep)
+
+    @property
+    def time_s(self) -> float:
+        return float(self.data.time)
+
+    # --- state ---------------------------------------------------------------------------------
+
+    def place(self, pos_m: tuple[float, float, float], quat=PRONE_QUAT,
+              joints_rad: Mapping[str, float] | None = None,
+              velocity_m_s: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
+        """Reset and put the root at ``pos_m`` with orientation ``quat`` (w, x, y, z), joints at
+        ``joints_rad`` by name (others 0), the whole body moving at ``velocity_m_s``."""
+        mujoco.mj_resetData(self.model, self.data)
+        q = self._root_qpos
+        self.data.qpos[q:q + 3] = pos_m
+        self.data.qpos[q + 3:q + 7] = np.asarray(quat) / np.linalg.norm(quat)
+        self.data.qvel[self._root_dof:self._root_dof + 3] = velocity_m_s
+        for name, value in (joints_rad or {}).items():
+            self.data.qpos[self._qpos_of[name]] = value
+        self.set_targets(joints_rad or {})
+        self.step_count = 0
+        mujoco.mj_forward(self.model, self.data)
+
+    def set_targets(self, targets_rad: Mapping[str, float]) -> None:
+        """PD targets (radians) by DOF name; unnamed DOFs keep their targets."""
+        for name, value in targets_rad.items():
+            self.data.ctrl[self._act[name]] = value
+
+    def joint_angles(self) -> dict[str, float]:
+        return {name: float(self.data.qpos[i]) for name, i in self._qpos_of.items()}
+
+    # --- stepping -------------------------------------------------------------------------------
+
+    def step(self, n: int = 1) -> None:
+        """Advance ``n`` steps with the water acting; raise :class:`SimulationDiverged` if the
+        state goes non-finite or MuJoCo finds it unstable."""
+        m, d, water = self.model, self.data, self.water
+        for _ in range(n):
+            mujoco.mj_step1(m, d)
+            bad = water.apply(d)
+            if bad >= 0:
+                raise SimulationDiverged(self.step_count, d.time, water.tables.names[bad],
+                                         "the water force on it is not finite")
+            t = d.time
+            mujoco.mj_step2(m, d)
+            self.step_count += 1
+            if d.time <= t:  # MuJoCo resets the data when it finds the state unstable
+                for w in _DIVERGENCE_WARNINGS:
+                    if d.warning[w].number:
+                        self._diverged(w)
+
+    def _diverged(self, warning: mujoco.mjtWarning) -> None:
+        info = int(self.data.warning[warning].lastinfo)
+        if warning == mujoco.mjtWarning.mjWARN_BADQPOS:
+            joint = int(np.searchsorted(self.model.jnt_qposadr, info, side="right") - 1)
+            body_id = int(self.model.jnt_bodyid[max(joint, 0)])
+        else:
+            body_id = int(self.model.dof_bodyid[min(info, self.model.nv - 1)])
+        what = {mujoco.mjtWarning.mjWARN_BADQACC: "acceleration",
+                mujoco.mjtWarning.mjWARN_BADQVEL: "velocity",
+                mujoco.mjtWarning.mjWARN_BADQPOS: "position"}[warning]
+        raise SimulationDiverged(self.step_count, self.data.time, self.model.body(body_id).name,
+                                 f"MuJoCo found a non-finite or huge {what}")
+
+    def warnings(self) -> dict[str, int]:
+        """MuJoCo's warning counters that are non-zero, by name."""
+        return {mujoco.mjtWarning(i).name: int(self.data.warning[i].number)
+                for i in range(len(self.data.warning)) if self.data.warning[i].number}
+
+    # --- measures ---------------------------------------------------------------------------------
+
+    def com_m(self) -> np.ndarray:
+        """Whole-body centre of mass [3] (m)."""
+        return self.data.subtree_com[self.model.body(self.body.root.name).id].copy()
+
+    def lowest_point_m(self) -> float:
+        """Lowest z (m) of any segment's box corner."""
+        low = math.inf
+        for seg in self.body.segments:
+            b = self.data.body(seg.name)
+            R = b.xmat.reshape(3, 3)
+            c = b.xpos + R @ np.asarray(seg.center_m)
+            low = min(low, c[2] - float(np.abs(R[2]) @ np.asarray(seg.half_size_m)))
+        return low
+
+    def roll_pitch_deg(self, segment: str | None = None) -> tuple[float, float]:
+        """Roll and pitch (degrees) of a segment (default the root), swimming along +x.
+
+        Pitch is the elevation of the segment's long axis (standing z): positive head up.
+        Roll is the rotation about it: 0 prone, 180 supine, positive with the left side up.
+        """
+        R = self.data.body(segment or self.body.root.name).xmat.reshape(3, 3)
+        front, left, up = R[:, 0], R[:, 1], R[:, 2]
+        pitch = math.degrees(math.asin(max(-1.0, min(1.0, up[2]))))
+        roll = math.degrees(math.atan2(left[2], -front[2]))
+        return roll, pitch
