@@ -204,13 +204,3 @@ class PosesConfig(_Strict):
     """``sample_configs/poses.yaml``: named poses, joint targets in degrees by joint name."""
 
     poses: dict[str, dict[str, float]]
-
-    @classmethod
-    def load(cls, path: Path | None = None) -> PosesConfig:
-        path = path or sample_configs_dir() / "poses.yaml"
-        data, source = configio.read_yaml(path)
-        # The file is a plain mapping of pose name -> targets; nest it for the schema, and shift
-        # the line index the same way so errors still point at the right lines.
-        lines = {("poses", *k): v for k, v in source.lines.items()}
-        return configio.validate(cls, {"poses": data or {}},
-                                 configio.Source(source.name, lines))

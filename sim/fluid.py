@@ -22,7 +22,7 @@ Inputs shared by the kernels (S segments; MuJoCo arrays are indexed by body id):
   :data:`FRICTION`) force [N] and torque about the COM [N m], world frame.
 
 The inner loops are branch-free so that LLVM vectorises them; ``fastmath`` allows reassociation
-but keeps NaN and Inf semantics, so non-finite states are still detected.
+(not 'nnan'/'ninf'), and the finiteness check runs outside it, so non-finite states are caught.
 """
 
 from __future__ import annotations
@@ -278,6 +278,15 @@ def _store(b, term, R, fl, tl, world, xpos, xipos, bid, out):
     out[b, term, 5] = t2 + d0 * f1 - d1 * f0
 
 
+@njit(cache=True)  # strict IEEE here: under fastmath, x - x == 0 may be folded to true
+def _finite(out, b):
+    for term in range(out.shape[1]):
+        for i in range(6):
+            if not math.isfinite(out[b, term, i]):
+                return False
+    return True
+
+
 @njit(cache=True, fastmath=_FAST)
 def water_wrenches(model, v, xpos, xmat, xipos, cvel, subtree_com, body_id, root_id,
                    center, half, volume, cd, open_, rho, g, cd_thesis, cf, out, xfrc):
@@ -311,8 +320,7 @@ def water_wrenches(model, v, xpos, xmat, xipos, cvel, subtree_com, body_id, root
         _store(b, PRESSURE, R, f1, t1, False, xpos, xipos, bid, out)
         _store(b, FRICTION, R, f2, t2, False, xpos, xipos, bid, out)
         for i in range(6):
-            w = out[b, BUOYANCY, i] + out[b, PRESSURE, i] + out[b, FRICTION, i]
-            xfrc[bid, i] = w
-            if bad < 0 and not math.isfinite(w):
-                bad = b
+            xfrc[bid, i] = out[b, BUOYANCY, i] + out[b, PRESSURE, i] + out[b, FRICTION, i]
+        if bad < 0 and not _finite(out, b):
+            bad = b
     return bad

@@ -8,9 +8,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from pathlib import Path
 
 from sim.body import SIDES, Body
-from sim.configio import Invalid
+from sim.config import PosesConfig, sample_configs_dir
+from sim.configio import Invalid, Source, read_yaml, validate
+from sim.errors import ConfigError
 
 
 def resolve_targets(body: Body, targets_deg: Mapping[str, float],
@@ -41,3 +44,19 @@ def resolve_targets(body: Body, targets_deg: Mapping[str, float],
                               f"in joint set {body.joint_set!r}")
             out[n] = rad
     return out
+
+
+def load_pose(body: Body, name: str, path: Path | None = None) -> dict[str, float]:
+    """The named pose of ``poses.yaml`` as radians for every DOF of ``body``; errors name the
+    file and line (an unknown pose lists the known ones)."""
+    data, source = read_yaml(path or sample_configs_dir() / "poses.yaml")
+    poses = validate(PosesConfig, {"poses": data or {}},
+                     Source(source.name, {("poses", *k): v for k, v in source.lines.items()}))
+    if name not in poses.poses:
+        raise ConfigError(f"{source.name}: unknown pose {name!r}; known: "
+                          f"{', '.join(poses.poses)}")
+    try:
+        return resolve_targets(body, poses.poses[name], ("poses", name))
+    except Invalid as e:
+        raise Source(source.name, {("poses", *k): v for k, v in source.lines.items()}).error(
+            e.loc, e.message) from None

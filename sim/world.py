@@ -69,6 +69,7 @@ class World:
         self.set_targets(joints_rad or {})
         self.step_count = 0
         mujoco.mj_forward(self.model, self.data)
+        self.water.apply(self.data)  # the first call also compiles or loads the kernel
 
     def set_targets(self, targets_rad: Mapping[str, float]) -> None:
         """PD targets (radians) by DOF name; unnamed DOFs keep their targets."""
@@ -85,15 +86,17 @@ class World:
         state goes non-finite or MuJoCo finds it unstable."""
         m, d, water = self.model, self.data, self.water
         for _ in range(n):
+            t = d.time
             mujoco.mj_step1(m, d)
             bad = water.apply(d)
             if bad >= 0:
                 raise SimulationDiverged(self.step_count, d.time, water.tables.names[bad],
                                          "the water force on it is not finite")
-            t = d.time
             mujoco.mj_step2(m, d)
             self.step_count += 1
-            if d.time <= t:  # MuJoCo resets the data when it finds the state unstable
+            # MuJoCo resets the data (and the clock) when it finds the state unstable; the
+            # counters are read only then, and every 64 steps, as reading them costs time.
+            if d.time <= t or self.step_count % 64 == 1:
                 for w in _DIVERGENCE_WARNINGS:
                     if d.warning[w].number:
                         self._diverged(w)
@@ -124,13 +127,11 @@ class World:
 
     def lowest_point_m(self) -> float:
         """Lowest z (m) of any segment's box corner."""
-        low = math.inf
-        for seg in self.body.segments:
-            b = self.data.body(seg.name)
-            R = b.xmat.reshape(3, 3)
-            c = b.xpos + R @ np.asarray(seg.center_m)
-            low = min(low, c[2] - float(np.abs(R[2]) @ np.asarray(seg.half_size_m)))
-        return low
+        t = self.water.tables
+        ids = self.water.body_id
+        rz = self.data.xmat[ids, 6:9]  # third rows of the segments' rotations
+        zc = self.data.xpos[ids, 2] + np.einsum("bi,bi->b", rz, t.center)
+        return float(np.min(zc - np.einsum("bi,bi->b", np.abs(rz), t.half)))
 
     def roll_pitch_deg(self, segment: str | None = None) -> tuple[float, float]:
         """Roll and pitch (degrees) of a segment (default the root), swimming along +x.
