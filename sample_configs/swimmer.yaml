@@ -144,30 +144,41 @@ keypoints:
 # MJCF joint names are <joint>_<dof>, with l_/r_ for bilateral joints: `l_shoulder_flexion`.
 # torque_limit_nm caps the PD torque (peak isokinetic joint torques of trained adults, e.g.
 # Anderson et al. 2007 J Biomech 40:3105 for the leg; shoulder ~150 N m as in the prototype).
+# armature_kg_m2 is added inertia about each hinge: it keeps MuJoCo's joint-space inertia
+# invertible where two hinge axes of a joint align (gimbal lock), and is of the order of the
+# water's added inertia on a limb (a hand's about its wrist: ~0.01 kg m^2).
 joints:
   waist:
     torque_limit_nm: 300
+    armature_kg_m2: 0.01
     dofs: {flexion: [0, 1, 0], lateral: [-1, 0, 0], rotation: [0, 0, 1]}
   neck:
     torque_limit_nm: 60
+    armature_kg_m2: 0.01
     dofs: {flexion: [0, 1, 0], lateral: [-1, 0, 0], rotation: [0, 0, 1]}
   shoulder:
     torque_limit_nm: 150
+    armature_kg_m2: 0.01
     dofs: {flexion: [0, -1, 0], abduction: [1, 0, 0], rotation: [0, 0, -1]}
   elbow:
     torque_limit_nm: 80
+    armature_kg_m2: 0.01
     dofs: {flexion: [0, -1, 0]}
   wrist:
     torque_limit_nm: 30
+    armature_kg_m2: 0.01
     dofs: {flexion: [0, -1, 0], pronation: [0, 0, -1]}
   hip:
     torque_limit_nm: 250
+    armature_kg_m2: 0.01
     dofs: {flexion: [0, -1, 0], abduction: [1, 0, 0], rotation: [0, 0, -1]}
   knee:
     torque_limit_nm: 150
+    armature_kg_m2: 0.01
     dofs: {flexion: [0, 1, 0]}
   ankle:
     torque_limit_nm: 100
+    armature_kg_m2: 0.01
     dofs: {plantarflexion: [0, 1, 0]}
 
 # Ranges of motion in degrees, [lower, upper], per joint set. A DOF a set does not list is absent
@@ -201,7 +212,10 @@ joint_sets:
     ankle: {plantarflexion: [-20, 85]}
 
 # PD control (thesis 3.4.2): tau = kp (q_d - q) - kv qdot with both gains proportional to the mass
-# distal to the joint (a shoulder drives upper arm, forearm and hand), capped at torque_limit_nm.
+# distal to the joint (a shoulder drives upper arm, forearm and hand). The spring part is capped at
+# torque_limit_nm; the damping (kv plus the kp dt of the stable PD, see sim/mjcf.py) is the joint's
+# passive viscosity and bounds how fast a joint can turn: a shoulder at 150 N m reaches about
+# 150 / (4.3 kg * (kv + kp * 0.01 s)) = 7 rad/s.
 control:
   kp_nm_per_rad_per_kg: 300
-  kv_nms_per_rad_per_kg: 20
+  kv_nms_per_rad_per_kg: 2

@@ -46,6 +46,7 @@ class Segment:
     drag_coefficient: float
     dofs: tuple[Dof, ...] = ()
     torque_limit_nm: float = 0.0
+    armature_kg_m2: float = 0.0
 
     @property
     def volume_m3(self) -> float:
@@ -149,10 +150,10 @@ def build_body(cfg: SwimmerConfig, joint_set: str | None = None) -> Body:
                 parent = f"{side}_{sc.parent}" if cfg.segments[sc.parent].bilateral else sc.parent
                 origin_rel = tuple(np.subtract(origin_standing, standing_origin[parent]))
             dofs: list[Dof] = []
-            torque = 0.0
+            torque = armature = 0.0
             if sc.joint is not None:
                 jc = cfg.joints[sc.joint]
-                torque = jc.torque_limit_nm
+                torque, armature = jc.torque_limit_nm, jc.armature_kg_m2
                 joint_name = f"{side}_{sc.joint}" if side else sc.joint
                 for dof, axis in jc.dofs.items():
                     if dof not in ranges.get(sc.joint, {}):
@@ -170,7 +171,7 @@ def build_body(cfg: SwimmerConfig, joint_set: str | None = None) -> Body:
                 mass_kg=sc.mass_fraction * total,
                 density_kg_m3=sc.density_kg_m3,
                 drag_coefficient=sc.drag_coefficient,
-                dofs=tuple(dofs), torque_limit_nm=torque,
+                dofs=tuple(dofs), torque_limit_nm=torque, armature_kg_m2=armature,
             ))
 
     keypoints = []

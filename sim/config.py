@@ -62,6 +62,7 @@ class KeypointConfig(_Strict):
 
 class JointConfig(_Strict):
     torque_limit_nm: Positive
+    armature_kg_m2: Annotated[float, Field(ge=0)]
     dofs: dict[str, Vec3] = Field(min_length=1)
 
 

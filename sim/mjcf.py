@@ -53,15 +53,25 @@ def build_spec(body: Body, water: WaterConfig) -> mujoco.MjSpec:
         frames[kp.segment].add_site(name=kp.name, pos=list(kp.pos_m), size=[0.015, 0, 0])
 
     # PD servos (thesis 3.4.2): tau = kp (q_d - q) - kv qdot, gains proportional to the mass
-    # distal to the joint, torque capped; MuJoCo integrates the kv term implicitly.
+    # distal to the joint. Made a stable PD (Tan, Liu & Turk 2011, cited by the thesis): the
+    # target is compared with the position one step ahead, q + dt qdot, which adds kp dt to the
+    # damping. The spring part is a position servo capped at the joint's strength; all damping is
+    # the joint's own (passive viscosity, not capped), which MuJoCo integrates implicitly: a
+    # capped damper turns explicit when it saturates, and on a light hand or foot that diverges.
+    # Armature keeps the joint-space inertia invertible where a joint's hinge axes align.
+    dt = water.timestep_s
     for seg in body.segments:
         if not seg.dofs:
             continue
         distal = body.distal_mass_kg(seg.name)
+        kp, kv = body.kp_per_kg * distal, body.kv_per_kg * distal
         for dof in seg.dofs:
+            joint = spec.joint(dof.name)
+            joint.damping = [kv + kp * dt, 0.0, 0.0]  # linear damping only
+            joint.armature = seg.armature_kg_m2
             act = spec.add_actuator(name=dof.name, target=dof.name,
                                     trntype=mujoco.mjtTrn.mjTRN_JOINT)
-            act.set_to_position(kp=body.kp_per_kg * distal, kv=body.kv_per_kg * distal)
+            act.set_to_position(kp=kp, kv=0.0)
             act.ctrlrange = list(dof.range_rad)
             act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
             act.forcerange = [-seg.torque_limit_nm, seg.torque_limit_nm]

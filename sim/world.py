@@ -21,6 +21,9 @@ from sim.mjcf import ROOT_JOINT, build_model
 from sim.water import Water
 
 log = logging.getLogger(__name__)
+# MuJoCo prints its warnings itself; send them to logging instead (SimulationDiverged reports
+# the ones that matter).
+mujoco.set_mju_user_warning(lambda msg: log.warning("MuJoCo: %s", msg.strip()))
 
 # Prone: the standing frame turned +90 degrees about y, so the head (z) points along the lane
 # (+x), the front (x) down (-z), the left side (y) stays +y.
@@ -93,15 +96,15 @@ class World:
                 raise SimulationDiverged(self.step_count, d.time, water.tables.names[bad],
                                          "the water force on it is not finite")
             mujoco.mj_step2(m, d)
-            self.step_count += 1
             # MuJoCo resets the data (and the clock) when it finds the state unstable; the
             # counters are read only then, and every 64 steps, as reading them costs time.
-            if d.time <= t or self.step_count % 64 == 1:
+            if d.time <= t or self.step_count % 64 == 0:
                 for w in _DIVERGENCE_WARNINGS:
                     if d.warning[w].number:
-                        self._diverged(w)
+                        self._diverged(w, t)
+            self.step_count += 1
 
-    def _diverged(self, warning: mujoco.mjtWarning) -> None:
+    def _diverged(self, warning: mujoco.mjtWarning, time_s: float) -> None:
         info = int(self.data.warning[warning].lastinfo)
         if warning == mujoco.mjtWarning.mjWARN_BADQPOS:
             joint = int(np.searchsorted(self.model.jnt_qposadr, info, side="right") - 1)
@@ -111,7 +114,7 @@ class World:
         what = {mujoco.mjtWarning.mjWARN_BADQACC: "acceleration",
                 mujoco.mjtWarning.mjWARN_BADQVEL: "velocity",
                 mujoco.mjtWarning.mjWARN_BADQPOS: "position"}[warning]
-        raise SimulationDiverged(self.step_count, self.data.time, self.model.body(body_id).name,
+        raise SimulationDiverged(self.step_count, time_s, self.model.body(body_id).name,
                                  f"MuJoCo found a non-finite or huge {what}")
 
     def warnings(self) -> dict[str, int]:

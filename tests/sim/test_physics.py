@@ -1,0 +1,186 @@
+"""The swimmer in water against physical laws: Archimedes, terminal velocity, passive drag,
+joint limits, determinism, stability."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from sim.body import build_body, lone_box
+from sim.config import PoolConfig
+from sim.errors import SimulationDiverged
+from sim.floating import float_swimmer
+from sim.pose import load_pose
+from sim.world import PRONE_QUAT, World
+from tests.sim.reference import box_corners, submerged_volume
+
+
+def _water(water_cfg, **kw):
+    return water_cfg.model_copy(update=kw)
+
+
+def _settle_box(water_cfg, density, seconds, size=(0.4, 0.4, 0.2), **kw):
+    box = lone_box(size, density)
+    world = World(box, _water(water_cfg, **kw))
+    world.place((5.0, 0.0, 0.0), (1, 0, 0, 0))
+    world.step(round(seconds / world.dt_s))
+    return world
+
+
+@pytest.mark.parametrize("model", ["surface", "thesis"])
+def test_half_density_box_floats_half_submerged(water_cfg, model):
+    world = _settle_box(water_cfg, 500.0, 8.0, fluid_model=model)
+    draft = -world.lowest_point_m()
+    expected = 0.2 * 500.0 / water_cfg.water_density_kg_m3  # Archimedes
+    assert draft == pytest.approx(expected, rel=0.02)
+    assert np.abs(world.data.qvel).max() < 0.01  # at rest
+
+
+def test_denser_box_sinks(water_cfg):
+    world = _settle_box(water_cfg, 1100.0, 6.0)
+    floor = -water_cfg.pool.depth_m
+    assert world.lowest_point_m() == pytest.approx(floor, abs=0.01)  # resting on the floor
+
+
+@pytest.mark.parametrize("model", ["surface", "thesis"])
+def test_sinking_box_reaches_terminal_velocity(water_cfg, model):
+    """Weight - buoyancy = drag at the analytic terminal speed of the drag law."""
+    side, density = 0.2, 1500.0
+    water = _water(water_cfg, fluid_model=model, pool=PoolConfig(length_m=50, width_m=25,
+                                                                 depth_m=30.0))
+    world = World(lone_box((side,) * 3, density, drag_coefficient=1.0), water)
+    world.place((5.0, 0.0, -0.5), (1, 0, 0, 0))
+    world.step(round(6.0 / world.dt_s))
+    speed = -world.data.qvel[2]
+    rho, g, v = water.water_density_kg_m3, water.gravity_m_s2, water.voxels_per_axis
+    net_weight = (density - rho) * side**3 * g
+    if model == "surface":
+        # pressure on the bottom face (C_d = 1) and friction on the four sides
+        area = side**2 * (1.0 + 4 * water.surface_drag.skin_friction_coefficient)
+    else:
+        # v^3 voxels of area (side / v)^2 each: a total of v side^2
+        area = water.thesis_drag.drag_coefficient * v * side**2
+    terminal = math.sqrt(2 * net_weight / (rho * area))
+    print(f"\n{model}: terminal speed {speed:.4f} m/s, analytic {terminal:.4f} m/s")
+    assert speed == pytest.approx(terminal, rel=0.05)
+    assert world.data.qvel[:2] == pytest.approx([0, 0], abs=1e-6)  # fell straight
+
+
+def _analytic_waterline_shift(world: World) -> float:
+    """How far (m) the body, frozen in its current pose, must rise for Archimedes to hold
+    exactly: sum of rho_f g V_seg * (exact submerged fraction of its box) = m g."""
+    rho = world.water_cfg.water_density_kg_m3
+    boxes = []
+    for seg in world.body.segments:
+        b = world.data.body(seg.name)
+        R = b.xmat.reshape(3, 3)
+        corners = box_corners(b.xpos + R @ np.asarray(seg.center_m), R,
+                              np.asarray(seg.half_size_m))
+        boxes.append((corners, seg.volume_m3 / seg.box_volume_m3))
+
+    def excess(dz):
+        shifted = sum(scale * submerged_volume(c + (0, 0, dz)) for c, scale in boxes)
+        return rho * shifted - world.body.mass_kg
+
+    return brentq(excess, -1.0, 1.0, xtol=1e-6)
+
+
+def test_relaxed_swimmer_waterline_is_archimedes(water_cfg, body):
+    world = World(body, water_cfg)
+    result = float_swimmer(body, water_cfg, 20.0, world=world)
+    shifts = []
+    for _ in range(10):  # sample the (slowly decaying) bobbing
+        world.step(10)
+        shifts.append(_analytic_waterline_shift(world))
+    shift = float(np.mean(shifts))
+    print(f"\nrelaxed swimmer: draft {result.draft_m:.4f} m, analytic waterline "
+          f"{shift * 1000:+.1f} mm away, pitch {result.pitch_deg:.1f} deg")
+    assert abs(shift) <= 0.03 * result.draft_m
+    assert abs(result.roll_deg) < 1.0  # left-right symmetric body: no roll
+
+
+def test_towed_streamlined_swimmer_feels_passive_drag(water_cfg, body):
+    """Narita et al. 2017 (J Biomech 54:123): passive drag ~ 23.5 v^2 N. The swimmer, held in
+    streamline at its floating height and attitude, is moved at v along the lane."""
+    streamline = load_pose(body, "streamline")
+    world = World(body, water_cfg)
+    world.place((10.0, 0.0, 0.0), PRONE_QUAT, streamline)
+    world.step(round(15.0 / world.dt_s))  # settle at the floating height
+    m, d = world.model, world.data
+    qpos = d.qpos.copy()
+    drags = {}
+    for v in (1.0, 1.5, 2.0):
+        d.qpos[:] = qpos
+        d.qvel[:] = 0.0
+        d.qvel[m.joint("root").dofadr[0]] = v  # towed: every segment moves at v along x
+        mujoco.mj_forward(m, d)
+        world.water.apply(d)
+        b = world.water.breakdown()
+        drags[v] = -(b.force(term="pressure")[0] + b.force(term="friction")[0])
+    print("\ntowed streamline: " + ", ".join(
+        f"{v} m/s: {f:.1f} N ({f / (23.5 * v * v):.2f} x 23.5 v^2)" for v, f in drags.items()))
+    for v, f in drags.items():
+        assert 23.5 * v * v / 1.5 <= f <= 23.5 * v * v * 1.5
+
+
+def _random_actuation(world: World, seconds: float, seed: int) -> np.ndarray:
+    """PD targets drawn uniformly within each joint's range, new ones every 0.25 s."""
+    rng = np.random.default_rng(seed)
+    m, d = world.model, world.data
+    world.place((10.0, 0.0, 0.0), PRONE_QUAT, load_pose(world.body, "relaxed"))
+    lo, hi = m.actuator_ctrlrange.T
+    every = round(0.25 / world.dt_s)
+    qpos = []
+    for _ in range(round(seconds / world.dt_s / every)):
+        d.ctrl[:] = rng.uniform(lo, hi)
+        for _ in range(every):
+            world.step()
+            qpos.append(d.qpos.copy())
+    return np.array(qpos)
+
+
+@pytest.mark.slow
+def test_joint_limits_hold_and_no_warnings_under_random_targets(water_cfg, body):
+    """10 s of random PD targets, new every 0.25 s. MuJoCo's joint limits are soft constraints
+    (time constant 2 dt): an arm slamming into its limit at full speed goes a little past it,
+    under 3 degrees, and comes back."""
+    world = World(body, water_cfg)
+    qpos = _random_actuation(world, 10.0, seed=7)
+    m = world.model
+    worst = 0.0
+    for dof in body.dofs:
+        j = m.joint(dof.name)
+        q = qpos[:, j.qposadr[0]]
+        lo, hi = dof.range_rad
+        worst = max(worst, lo - q.min(), q.max() - hi)
+    print(f"\nworst joint-limit overshoot: {math.degrees(worst):.2f} deg")
+    assert math.degrees(worst) < 3.0
+    assert world.warnings() == {}
+
+
+def test_same_config_gives_bit_identical_trajectories(water_cfg, body):
+    a = _random_actuation(World(body, water_cfg), 2.0, seed=3)
+    b = _random_actuation(World(body, water_cfg), 2.0, seed=3)
+    assert np.array_equal(a, b)
+    c = _random_actuation(World(body, water_cfg), 2.0, seed=4)
+    assert not np.array_equal(a, c)
+
+
+def test_thesis_joint_set_floats_too(water_cfg, swimmer_cfg):
+    body = build_body(swimmer_cfg, "thesis")
+    r = float_swimmer(body, _water(water_cfg, fluid_model="thesis"), 3.0)
+    assert 0.1 < r.draft_m < 1.0
+
+
+def test_divergence_raises_with_step_and_body(water_cfg, body):
+    world = World(body, water_cfg)
+    world.place((10.0, 0.0, 0.0))
+    world.step(5)
+    world.data.qvel[world.model.joint("l_elbow_flexion").dofadr[0]] = math.inf
+    with pytest.raises(SimulationDiverged, match=r"at step 5 \(t = 0\.050 s\) in body "
+                                                 r"'l_forearm'"):
+        world.step(10)
