@@ -104,6 +104,14 @@ def _frame(b, xpos, xmat, cvel, subtree_com, body_id, root_id, R, wl, vl):
 
 
 @njit(cache=True, fastmath=_FAST)
+def _lowest_z(b, zo, R, center, half):
+    """Height (m) of the box's lowest corner, the frame origin being at height zo."""
+    zc = zo + R[2, 0] * center[b, 0] + R[2, 1] * center[b, 1] + R[2, 2] * center[b, 2]
+    return zc - (abs(R[2, 0]) * half[b, 0] + abs(R[2, 1]) * half[b, 1]
+                 + abs(R[2, 2]) * half[b, 2])
+
+
+@njit(cache=True, fastmath=_FAST)
 def _buoyancy(b, v, zo, R, center, half, volume, rho, g, fw, tw):
     """Archimedes per voxel: F = rho g V_vox k upward, V_vox = volume / v^3, k the voxel's
     submerged fraction (exact for a horizontal slab: k = clamp(1/2 - z / (2 h_z)), with h_z the
@@ -152,34 +160,49 @@ def _buoyancy(b, v, zo, R, center, half, volume, rho, g, fw, tw):
 def _thesis_drag(b, v, zo, R, wl, vl, center, half, rho, cd_thesis, fl, tl):
     """The thesis' drag per voxel: F = -1/2 rho C_d A_p |u| u k, A_p the product of the voxel's
     two largest edges, u the voxel's velocity, k its submerged fraction (thesis 3.3.3).
-    Adds force and torque about the origin, segment frame, to fl and tl."""
+    Adds force and torque about the origin, segment frame, to fl and tl.
+
+    Voxels are visited in rows along the box's third axis, p(m) = r + m e: along a row the
+    depth and the velocity are linear in m, and the row's torque is r x sum(f) + e x sum(m f).
+    """
     n = float(v)
     e0, e1, e2 = 2 * half[b, 0] / n, 2 * half[b, 1] / n, 2 * half[b, 2] / n
     area = e0 * e1 * e2 / min(e0, min(e1, e2))  # the two largest edges
     c = 0.5 * rho * cd_thesis * area
     hz = 0.5 * (abs(R[2, 0]) * e0 + abs(R[2, 1]) * e1 + abs(R[2, 2]) * e2)
     inv2h = 1.0 / (2.0 * hz)
+    dz = R[2, 2] * e2  # depth step along a row
+    du0, du1 = wl[1] * e2, -wl[0] * e2  # velocity step along a row: w x e, e = (0, 0, e2)
+    r2 = center[b, 2] - half[b, 2] + 0.5 * e2
     f0 = f1 = f2 = t0 = t1 = t2 = 0.0
     for i in range(v):
-        p0 = center[b, 0] - half[b, 0] + e0 * (i + 0.5)
+        r0 = center[b, 0] - half[b, 0] + e0 * (i + 0.5)
         for j in range(v):
-            p1 = center[b, 1] - half[b, 1] + e1 * (j + 0.5)
+            r1 = center[b, 1] - half[b, 1] + e1 * (j + 0.5)
+            z0 = zo + R[2, 0] * r0 + R[2, 1] * r1 + R[2, 2] * r2
+            # velocity of the row's first voxel, u = v_o + w x r
+            a0 = vl[0] + wl[1] * r2 - wl[2] * r1
+            a1 = vl[1] + wl[2] * r0 - wl[0] * r2
+            a2 = vl[2] + wl[0] * r1 - wl[1] * r0
+            g0 = g1 = g2 = m0 = m1 = 0.0  # sums of f and of m f (first two components)
             for m in range(v):
-                p2 = center[b, 2] - half[b, 2] + e2 * (m + 0.5)
-                z = zo + R[2, 0] * p0 + R[2, 1] * p1 + R[2, 2] * p2
-                k = _clamp01(0.5 - z * inv2h)
-                # voxel velocity u = v_o + w x p
-                u0 = vl[0] + wl[1] * p2 - wl[2] * p1
-                u1 = vl[1] + wl[2] * p0 - wl[0] * p2
-                u2 = vl[2] + wl[0] * p1 - wl[1] * p0
-                s = -c * k * math.sqrt(u0 * u0 + u1 * u1 + u2 * u2)
-                g0, g1, g2 = s * u0, s * u1, s * u2
-                f0 += g0
-                f1 += g1
-                f2 += g2
-                t0 += p1 * g2 - p2 * g1
-                t1 += p2 * g0 - p0 * g2
-                t2 += p0 * g1 - p1 * g0
+                k = _clamp01(0.5 - (z0 + m * dz) * inv2h)
+                u0 = a0 + m * du0
+                u1 = a1 + m * du1
+                s = -c * k * math.sqrt(u0 * u0 + u1 * u1 + a2 * a2)
+                h0, h1 = s * u0, s * u1
+                g0 += h0
+                g1 += h1
+                g2 += s * a2
+                m0 += m * h0
+                m1 += m * h1
+            f0 += g0
+            f1 += g1
+            f2 += g2
+            # r x G + e x M, e = (0, 0, e2)
+            t0 += r1 * g2 - r2 * g1 - e2 * m1
+            t1 += r2 * g0 - r0 * g2 + e2 * m0
+            t2 += r0 * g1 - r1 * g0
     fl[0] += f0
     fl[1] += f1
     fl[2] += f2
@@ -197,7 +220,9 @@ def _surface_drag(b, v, zo, R, wl, vl, center, half, cd, open_, rho, cf, fpl, tp
     friction (ffl, tfl) force and torque about the origin, segment frame.
 
     Each face is worked in its own axes (a, b, c) = (a, a+1, a+2) mod 3, a cyclic, so
-    right-handed, permutation of the segment axes: n = s e_a, patches on a grid in b and c.
+    right-handed, permutation of the segment axes: n = s e_a, patches in rows along c,
+    p(j) = (pa, pb, rc + j ec), along which depth and velocity are linear in j; a row's torque
+    is r x sum(f) + e x sum(j f).
     """
     n = float(v)
     for face in range(6):
@@ -205,47 +230,51 @@ def _surface_drag(b, v, zo, R, wl, vl, center, half, cd, open_, rho, cf, fpl, tp
         s = 1.0 if face % 2 == 0 else -1.0
         ib, ic = (a + 1) % 3, (a + 2) % 3
         hb, hc = half[b, ib] / n, half[b, ic] / n  # patch half sizes
+        ec = 2.0 * hc  # row step
         da = 4.0 * hb * hc
         kp = 0.5 * rho * cd[b] * da
         kf = 0.5 * rho * cf * da
         inv2h = 1.0 / (2.0 * max(abs(R[2, ib]) * hb + abs(R[2, ic]) * hc, _FLAT))
         wa, wb, wc = wl[a], wl[ib], wl[ic]
         va, vb, vc = vl[a], vl[ib], vl[ic]
-        ra, rb, rc = R[2, a], R[2, ib], R[2, ic]
         pa = center[b, a] + s * half[b, a]
-        fa = fb = fc = ta = tb = tc = 0.0  # pressure, face axes
-        ga = gb = gc = sa = sb = sc = 0.0  # friction, face axes
+        rc = center[b, ic] - half[b, ic] + hc
+        dz = R[2, ic] * ec
+        dua, dub = wb * ec, -wa * ec  # velocity step along a row: w x (0, 0, ec)
+        fa = ta_b = ta_c = 0.0  # pressure: force along a, torque (b, c components)
+        gb = gc = sa = sb = sc = 0.0  # friction: force (b, c), torque (a, b, c)
         for i in range(v):
             pb = center[b, ib] - half[b, ib] + hb * (2 * i + 1)
+            z0 = zo + R[2, a] * pa + R[2, ib] * pb + R[2, ic] * rc
+            # velocity of the row's first patch, u = v_o + w x p
+            ua0 = va + wb * rc - wc * pb
+            ub0 = vb + wc * pa - wa * rc
+            uc = vc + wa * pb - wb * pa
+            pf = pj = qb = qc = qj = 0.0  # row sums: pressure, j * pressure, friction b, c, j*b
             for j in range(v):
-                pc = center[b, ic] - half[b, ic] + hc * (2 * j + 1)
-                z = zo + ra * pa + rb * pb + rc * pc
-                k = _clamp01(0.5 - z * inv2h) * open_[b, face, i, j]
-                # patch velocity u = v_o + w x p
-                ua = va + wb * pc - wc * pb
-                ub = vb + wc * pa - wa * pc
-                uc = vc + wa * pb - wb * pa
-                un = s * ua
-                # pressure on a leading patch, along -n = -s e_a
-                pn = -s * kp * k * max(un, 0.0) ** 2
-                fa += pn
-                tb += pc * pn
-                tc -= pb * pn
+                k = _clamp01(0.5 - (z0 + j * dz) * inv2h) * open_[b, face, i, j]
+                ua = ua0 + j * dua
+                ub = ub0 + j * dub
+                # pressure on a leading patch (n.u = s ua > 0), along -n
+                pn = -s * kp * k * max(s * ua, 0.0) ** 2
+                pf += pn
+                pj += j * pn
                 # skin friction along the tangential velocity (ub, uc)
                 q = -kf * k * math.sqrt(ub * ub + uc * uc)
-                qb, qc = q * ub, q * uc
-                gb += qb
-                gc += qc
-                sa += pb * qc - pc * qb
-                sb -= pa * qc
-                sc += pa * qb
+                qb += q * ub
+                qc += q * uc
+                qj += j * q * ub
+            fa += pf
+            ta_b += rc * pf + ec * pj  # (p x (pn, 0, 0))_b summed over the row
+            ta_c -= pb * pf
+            gb += qb
+            gc += qc
+            sa += pb * qc - rc * qb - ec * qj
+            sb -= pa * qc
+            sc += pa * qb
         fpl[a] += fa
-        fpl[ib] += fb
-        fpl[ic] += fc
-        tpl[a] += ta
-        tpl[ib] += tb
-        tpl[ic] += tc
-        ffl[a] += ga
+        tpl[ib] += ta_b
+        tpl[ic] += ta_c
         ffl[ib] += gb
         ffl[ic] += gc
         tfl[a] += sa
@@ -278,6 +307,40 @@ def _store(b, term, R, fl, tl, world, xpos, xipos, bid, out):
     out[b, term, 5] = t2 + d0 * f1 - d1 * f0
 
 
+@njit(cache=True, fastmath=_FAST)
+def _limit_drag(b, R, wl, vl, xpos, xipos, bid, mass_eff, inertia_eff, dt, out):
+    """Explicit drag may not take more kinetic energy from a segment in one step than it has:
+    if -P dt > K, with P = F.v + tau.w the drag power and K = (m v^2 + I w^2) / 2 from the
+    segment's effective (articulated) mass and inertia, both drag terms are scaled by
+    K / (-P dt). For quadratic drag -P / K is the rate dF/du / m that makes explicit
+    integration unstable past 2 / dt; the limit acts from 1 / dt, so realistic strokes are
+    untouched and violent ones (or the thesis law at high voxel counts) stay stable.
+    Returns the scale applied (1 when untouched)."""
+    w0 = R[0, 0] * wl[0] + R[0, 1] * wl[1] + R[0, 2] * wl[2]
+    w1 = R[1, 0] * wl[0] + R[1, 1] * wl[1] + R[1, 2] * wl[2]
+    w2 = R[2, 0] * wl[0] + R[2, 1] * wl[1] + R[2, 2] * wl[2]
+    r0 = xipos[bid, 0] - xpos[bid, 0]
+    r1 = xipos[bid, 1] - xpos[bid, 1]
+    r2 = xipos[bid, 2] - xpos[bid, 2]
+    # COM velocity: origin velocity (world) + w x r
+    v0 = R[0, 0] * vl[0] + R[0, 1] * vl[1] + R[0, 2] * vl[2] + w1 * r2 - w2 * r1
+    v1 = R[1, 0] * vl[0] + R[1, 1] * vl[1] + R[1, 2] * vl[2] + w2 * r0 - w0 * r2
+    v2 = R[2, 0] * vl[0] + R[2, 1] * vl[1] + R[2, 2] * vl[2] + w0 * r1 - w1 * r0
+    power = 0.0
+    for term in (PRESSURE, FRICTION):
+        power += (out[b, term, 0] * v0 + out[b, term, 1] * v1 + out[b, term, 2] * v2
+                  + out[b, term, 3] * w0 + out[b, term, 4] * w1 + out[b, term, 5] * w2)
+    kinetic = 0.5 * (mass_eff[b] * (v0 * v0 + v1 * v1 + v2 * v2)
+                     + inertia_eff[b] * (w0 * w0 + w1 * w1 + w2 * w2))
+    if -power * dt <= kinetic:
+        return 1.0
+    scale = kinetic / (-power * dt)
+    for term in (PRESSURE, FRICTION):
+        for i in range(6):
+            out[b, term, i] *= scale
+    return scale
+
+
 @njit(cache=True)  # strict IEEE here: under fastmath, x - x == 0 may be folded to true
 def _finite(out, b):
     for term in range(out.shape[1]):
@@ -289,10 +352,14 @@ def _finite(out, b):
 
 @njit(cache=True, fastmath=_FAST)
 def water_wrenches(model, v, xpos, xmat, xipos, cvel, subtree_com, body_id, root_id,
-                   center, half, volume, cd, open_, rho, g, cd_thesis, cf, out, xfrc):
+                   center, half, volume, cd, open_, rho, g, cd_thesis, cf, mass_eff,
+                   inertia_eff, dt, out, scale, xfrc):
     """All water wrenches into ``out``; their sums per segment into ``xfrc [nbody,6]`` (MuJoCo's
     ``xfrc_applied``) at each segment's body id. ``model`` 0: surface law, 1: thesis law.
-    Returns -1, or the index of the first segment whose wrench is not finite."""
+    ``mass_eff [S]`` (kg), ``inertia_eff [S]`` (kg m^2): effective inertia of each segment in
+    the articulated body, for the drag limit over a step of ``dt`` (s), whose factor per segment
+    goes to ``scale [S]``. Returns -1, or the index of the first segment whose wrench is not
+    finite."""
     R = np.empty((3, 3))
     wl = np.empty(3)
     vl = np.empty(3)
@@ -313,12 +380,15 @@ def water_wrenches(model, v, xpos, xmat, xipos, cvel, subtree_com, body_id, root
         t1[:] = 0.0
         f2[:] = 0.0
         t2[:] = 0.0
-        if model == 0:
-            _surface_drag(b, v, zo, R, wl, vl, center, half, cd, open_, rho, cf, f1, t1, f2, t2)
-        else:
-            _thesis_drag(b, v, zo, R, wl, vl, center, half, rho, cd_thesis, f1, t1)
+        if _lowest_z(b, zo, R, center, half) < 0.0:  # no drag in the air
+            if model == 0:
+                _surface_drag(b, v, zo, R, wl, vl, center, half, cd, open_, rho, cf,
+                              f1, t1, f2, t2)
+            else:
+                _thesis_drag(b, v, zo, R, wl, vl, center, half, rho, cd_thesis, f1, t1)
         _store(b, PRESSURE, R, f1, t1, False, xpos, xipos, bid, out)
         _store(b, FRICTION, R, f2, t2, False, xpos, xipos, bid, out)
+        scale[b] = _limit_drag(b, R, wl, vl, xpos, xipos, bid, mass_eff, inertia_eff, dt, out)
         for i in range(6):
             xfrc[bid, i] = out[b, BUOYANCY, i] + out[b, PRESSURE, i] + out[b, FRICTION, i]
         if bad < 0 and not _finite(out, b):

@@ -59,6 +59,15 @@ class Water:
         self.volume = self.tables.volume.copy()  # mutable: breathing changes it
         self.wrench = np.zeros((len(self.body_id), len(fluid.TERMS), 6))
         self._open = self.tables.open_
+        # Effective translational mass and rotational inertia of each segment in the
+        # articulated body (MuJoCo's body_invweight0, at the model's reference pose).
+        inv = model.body_invweight0[self.body_id]
+        self.mass_eff = 1.0 / np.maximum(inv[:, 0], 1e-12)
+        self.inertia_eff = 1.0 / np.maximum(inv[:, 1], 1e-12)
+        self.drag_scale = np.ones(len(self.body_id))  # 1: drag not limited this step
+        # Step over which drag may not remove more than a segment's kinetic energy (see
+        # fluid._limit_drag); 0 switches the limit off, to look at the drag laws alone.
+        self.limit_dt_s = float(model.opt.timestep)
         self._code = _MODEL_CODE[cfg.fluid_model]
 
     def set_density(self, segment: str, density_kg_m3: float) -> None:
@@ -76,7 +85,8 @@ class Water:
             data.subtree_com, self.body_id, self.root_id, t.center, t.half, self.volume, t.cd,
             self._open, self.cfg.water_density_kg_m3, self.cfg.gravity_m_s2,
             self.cfg.thesis_drag.drag_coefficient, self.cfg.surface_drag.skin_friction_coefficient,
-            self.wrench, data.xfrc_applied)
+            self.mass_eff, self.inertia_eff, self.limit_dt_s, self.wrench, self.drag_scale,
+            data.xfrc_applied)
 
     def breakdown(self) -> Breakdown:
         return Breakdown(self.tables.names, self.wrench.copy())

@@ -108,7 +108,7 @@ def test_bad_swimmer_config_names_file_line_and_field(edited_config, old, new, m
 
 
 def test_invalid_yaml_names_the_line(edited_config):
-    path, line = edited_config("water.yaml", "  depth_m: 2.0", "  depth_m: [2.0")
+    path, _ = edited_config("water.yaml", "  depth_m: 2.0", "  depth_m: [2.0")
     with pytest.raises(ConfigError, match=rf"{path}:\d+: invalid YAML"):
         WaterConfig.load(path)
 
@@ -118,7 +118,7 @@ def test_voxels_outside_range(edited_config, v):
     path, line = edited_config("water.yaml", "voxels_per_axis: 8", f"voxels_per_axis: {v}")
     with pytest.raises(ConfigError, match=rf"{path}:{line}: voxels_per_axis: Input should be"):
         WaterConfig.load(path)
-    with pytest.raises(ConfigError, match=r"--voxels: Input should be .* \(got %d\)" % v):
+    with pytest.raises(ConfigError, match=rf"--voxels: Input should be .* \(got {v}\)"):
         configio.override(WaterConfig.load(), "--voxels", voxels_per_axis=v)
 
 

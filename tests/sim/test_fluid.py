@@ -144,6 +144,7 @@ def test_drag_never_adds_energy(water_cfg, body, model):
 def _box_drag(water_cfg, model, v, vel_local, spin_local, quat=(1, 0, 0, 0)):
     box = lone_box((0.5, 0.2, 0.1), 1000.0, drag_coefficient=1.0)
     world = World(box, _water(water_cfg, fluid_model=model, voxels_per_axis=v))
+    world.water.limit_dt_s = 0.0  # the drag law alone, without the explicit-step limit
     d = world.data
     d.qpos[:7] = (5, 0, -1.0, *quat)
     d.qvel[:3] = vel_local  # free joint: linear velocity in world, angular in local frame
@@ -230,3 +231,24 @@ def test_kernel_flags_non_finite_state(water_cfg, body):
     world.data.cvel[world.model.body("l_forearm").id, 3] = math.nan
     bad = world.water.apply(world.data)
     assert world.water.tables.names[bad] == "l_forearm"
+
+
+def test_drag_limit_takes_no_more_than_the_kinetic_energy(water_cfg):
+    """The thesis law at v = 16 on a fast light box: unlimited, one explicit step would remove
+    more kinetic energy than the box has; the limit scales drag to exactly that energy."""
+    box = lone_box((0.2, 0.1, 0.05), 1000.0)
+    world = World(box, _water(water_cfg, fluid_model="thesis", voxels_per_axis=16))
+    d = world.data
+    d.qpos[:7] = (5, 0, -1.0, 1, 0, 0, 0)
+    d.qvel[:3] = (3.0, 0.0, 0.0)
+    mujoco.mj_forward(world.model, d)
+    world.water.limit_dt_s = 0.0
+    world.water.apply(d)
+    free = world.water.wrench[0, fluid.PRESSURE, 0]
+    world.water.limit_dt_s = dt = world.dt_s
+    world.water.apply(d)
+    limited = world.water.wrench[0, fluid.PRESSURE, 0]
+    kinetic = 0.5 * world.water.mass_eff[0] * 3.0**2
+    assert -free * 3.0 * dt > kinetic  # would overshoot
+    assert -limited * 3.0 * dt == pytest.approx(kinetic)
+    assert world.water.drag_scale[0] == pytest.approx(limited / free)

@@ -55,6 +55,7 @@ def test_sinking_box_reaches_terminal_velocity(water_cfg, model):
     world = World(lone_box((side,) * 3, density, drag_coefficient=1.0), water)
     world.place((5.0, 0.0, -0.5), (1, 0, 0, 0))
     world.step(round(6.0 / world.dt_s))
+    assert world.water.drag_scale[0] == 1.0  # the explicit-step limit is not acting
     speed = -world.data.qvel[2]
     rho, g, v = water.water_density_kg_m3, water.gravity_m_s2, water.voxels_per_axis
     net_weight = (density - rho) * side**3 * g
@@ -83,7 +84,7 @@ def _analytic_waterline_shift(world: World) -> float:
         boxes.append((corners, seg.volume_m3 / seg.box_volume_m3))
 
     def excess(dz):
-        shifted = sum(scale * submerged_volume(c + (0, 0, dz)) for c, scale in boxes)
+        shifted = sum(scale * submerged_volume(c + np.array([0.0, 0.0, dz])) for c, scale in boxes)
         return rho * shifted - world.body.mass_kg
 
     return brentq(excess, -1.0, 1.0, xtol=1e-6)
@@ -119,6 +120,7 @@ def test_towed_streamlined_swimmer_feels_passive_drag(water_cfg, body):
         d.qvel[m.joint("root").dofadr[0]] = v  # towed: every segment moves at v along x
         mujoco.mj_forward(m, d)
         world.water.apply(d)
+        assert np.all(world.water.drag_scale == 1.0)  # the explicit-step limit is not acting
         b = world.water.breakdown()
         drags[v] = -(b.force(term="pressure")[0] + b.force(term="friction")[0])
     print("\ntowed streamline: " + ", ".join(
@@ -143,7 +145,6 @@ def _random_actuation(world: World, seconds: float, seed: int) -> np.ndarray:
     return np.array(qpos)
 
 
-@pytest.mark.slow
 def test_joint_limits_hold_and_no_warnings_under_random_targets(water_cfg, body):
     """10 s of random PD targets, new every 0.25 s. MuJoCo's joint limits are soft constraints
     (time constant 2 dt): an arm slamming into its limit at full speed goes a little past it,
