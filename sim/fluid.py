@@ -282,6 +282,14 @@ def _surface_drag(b, v, zo, R, wl, vl, center, half, cd, open_, rho, cf, fpl, tp
         tfl[ic] += sc
 
 
+@njit(cache=True, fastmath=_FAST, inline="always")
+def _rotate(R, x):
+    """R @ x for a 3-vector, as a tuple (segment frame to world)."""
+    return (R[0, 0] * x[0] + R[0, 1] * x[1] + R[0, 2] * x[2],
+            R[1, 0] * x[0] + R[1, 1] * x[1] + R[1, 2] * x[2],
+            R[2, 0] * x[0] + R[2, 1] * x[1] + R[2, 2] * x[2])
+
+
 @njit(cache=True, fastmath=_FAST)
 def _store(b, term, R, fl, tl, world, xpos, xipos, bid, out):
     """Write one term's wrench: rotated to world if given in the segment frame (world=False),
@@ -290,12 +298,8 @@ def _store(b, term, R, fl, tl, world, xpos, xipos, bid, out):
         f0, f1, f2 = fl[0], fl[1], fl[2]
         t0, t1, t2 = tl[0], tl[1], tl[2]
     else:
-        f0 = R[0, 0] * fl[0] + R[0, 1] * fl[1] + R[0, 2] * fl[2]
-        f1 = R[1, 0] * fl[0] + R[1, 1] * fl[1] + R[1, 2] * fl[2]
-        f2 = R[2, 0] * fl[0] + R[2, 1] * fl[1] + R[2, 2] * fl[2]
-        t0 = R[0, 0] * tl[0] + R[0, 1] * tl[1] + R[0, 2] * tl[2]
-        t1 = R[1, 0] * tl[0] + R[1, 1] * tl[1] + R[1, 2] * tl[2]
-        t2 = R[2, 0] * tl[0] + R[2, 1] * tl[1] + R[2, 2] * tl[2]
+        f0, f1, f2 = _rotate(R, fl)
+        t0, t1, t2 = _rotate(R, tl)
     d0 = xpos[bid, 0] - xipos[bid, 0]
     d1 = xpos[bid, 1] - xipos[bid, 1]
     d2 = xpos[bid, 2] - xipos[bid, 2]
@@ -316,16 +320,15 @@ def _limit_drag(b, R, wl, vl, xpos, xipos, bid, mass_eff, inertia_eff, dt, out):
     integration unstable past 2 / dt; the limit acts from 1 / dt, so realistic strokes are
     untouched and violent ones (or the thesis law at high voxel counts) stay stable.
     Returns the scale applied (1 when untouched)."""
-    w0 = R[0, 0] * wl[0] + R[0, 1] * wl[1] + R[0, 2] * wl[2]
-    w1 = R[1, 0] * wl[0] + R[1, 1] * wl[1] + R[1, 2] * wl[2]
-    w2 = R[2, 0] * wl[0] + R[2, 1] * wl[1] + R[2, 2] * wl[2]
+    w0, w1, w2 = _rotate(R, wl)
+    o0, o1, o2 = _rotate(R, vl)
     r0 = xipos[bid, 0] - xpos[bid, 0]
     r1 = xipos[bid, 1] - xpos[bid, 1]
     r2 = xipos[bid, 2] - xpos[bid, 2]
-    # COM velocity: origin velocity (world) + w x r
-    v0 = R[0, 0] * vl[0] + R[0, 1] * vl[1] + R[0, 2] * vl[2] + w1 * r2 - w2 * r1
-    v1 = R[1, 0] * vl[0] + R[1, 1] * vl[1] + R[1, 2] * vl[2] + w2 * r0 - w0 * r2
-    v2 = R[2, 0] * vl[0] + R[2, 1] * vl[1] + R[2, 2] * vl[2] + w0 * r1 - w1 * r0
+    # COM velocity: origin velocity + w x r (world)
+    v0 = o0 + w1 * r2 - w2 * r1
+    v1 = o1 + w2 * r0 - w0 * r2
+    v2 = o2 + w0 * r1 - w1 * r0
     power = 0.0
     for term in (PRESSURE, FRICTION):
         power += (out[b, term, 0] * v0 + out[b, term, 1] * v1 + out[b, term, 2] * v2
