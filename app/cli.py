@@ -65,7 +65,7 @@ def model(
     try:
         atomic_write_text(out, to_xml(build_body(s), w))
     except OSError as e:
-        raise StrokelabError(f"cannot write {out}: {e}") from None
+        raise StrokelabError(f"cannot write {out}: {e.strerror or e}") from None
     typer.echo(f"wrote {out}")
 
 

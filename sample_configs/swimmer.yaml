@@ -15,6 +15,7 @@
 # with the arms lengthened to the span. Box cross-sections are chosen so that each box holds about
 # the volume mass / density of its segment.
 
+# Standing height (head top to soles of the boxes below; checked against the segments) and mass.
 height_m: 1.93
 mass_kg: 88.0
 # Which joint set of `joint_sets` below the model uses: `human` (default) or `thesis` (Table 3.1).
@@ -103,18 +104,18 @@ segments:
     joint_m: [0.0, 0.09, 0.52]
     mass_fraction: 0.043
     density_kg_m3: 1080
-    size_m: [0.095, 0.085, 0.44]
-    center_m: [0.0, 0.09, 0.30]
+    size_m: [0.095, 0.085, 0.47]
+    center_m: [0.0, 0.09, 0.285]
     drag_coefficient: 1.0
   foot:
     bilateral: true
     parent: calf
     joint: ankle
-    joint_m: [0.0, 0.09, 0.08]
+    joint_m: [0.0, 0.09, 0.05]
     mass_fraction: 0.015
     density_kg_m3: 1100
     size_m: [0.26, 0.09, 0.05]
-    center_m: [0.08, 0.09, 0.055]
+    center_m: [0.08, 0.09, 0.025]
     drag_coefficient: 1.0
 
 # Torso density range for the breathing model (thesis 3.5): the torso's own density above is the
@@ -134,8 +135,8 @@ keypoints:
   hand: {segment: hand, bilateral: true, pos_m: [0.0, 0.225, 0.81]}
   hip: {segment: thigh, bilateral: true, pos_m: [0.0, 0.09, 0.95]}
   knee: {segment: calf, bilateral: true, pos_m: [0.0, 0.09, 0.52]}
-  ankle: {segment: foot, bilateral: true, pos_m: [0.0, 0.09, 0.08]}
-  toe: {segment: foot, bilateral: true, pos_m: [0.21, 0.09, 0.04]}
+  ankle: {segment: foot, bilateral: true, pos_m: [0.0, 0.09, 0.05]}
+  toe: {segment: foot, bilateral: true, pos_m: [0.21, 0.09, 0.02]}
 
 # Joints: for each, its degrees of freedom in the order MuJoCo composes them, each a rotation axis
 # in the standing frame (left side; right side mirrored), with the sign convention that a positive

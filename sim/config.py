@@ -11,7 +11,7 @@ import os
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, StrictInt, field_validator
 
 from sim import configio
 from sim.configio import Invalid
@@ -32,7 +32,7 @@ def sample_configs_dir() -> Path:
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 # --------------------------------------------------------------------------------------------
@@ -64,6 +64,14 @@ class JointConfig(_Strict):
     torque_limit_nm: Positive
     armature_kg_m2: Annotated[float, Field(ge=0)]
     dofs: dict[str, Vec3] = Field(min_length=1)
+
+    @field_validator("dofs")
+    @classmethod
+    def _axes_not_zero(cls, dofs: dict[str, Vec3]) -> dict[str, Vec3]:
+        for name, axis in dofs.items():
+            if sum(a * a for a in axis) < 1e-12:
+                raise ValueError(f"the axis of {name!r} is zero; give a direction like [0, 1, 0]")
+        return dofs
 
 
 class LungsConfig(_Strict):
@@ -108,6 +116,20 @@ class SwimmerConfig(_Strict):
                 raise Invalid(loc, "a segment with a parent needs `joint` and `joint_m`")
             if seg.joint not in self.joints:
                 raise Invalid((*loc, "joint"), _unknown("joint", seg.joint, self.joints))
+        for name in self.segments:  # every chain of parents must end at the root
+            seen, at = [name], self.segments[name].parent
+            while at is not None:
+                if at in seen:
+                    raise Invalid(("segments", name, "parent"),
+                                  f"segments form a cycle: {' -> '.join([*seen, at])}")
+                seen.append(at)
+                at = self.segments[at].parent
+        tops = [s.center_m[2] + s.size_m[2] / 2 for s in self.segments.values()]
+        bottoms = [s.center_m[2] - s.size_m[2] / 2 for s in self.segments.values()]
+        if abs(max(tops) - min(bottoms) - self.height_m) > 0.01:
+            raise Invalid(("height_m",),
+                          f"the segments stand {max(tops) - min(bottoms):.3f} m tall, not "
+                          f"{self.height_m} m (head top minus soles, standing pose)")
         total = sum(s.mass_fraction * (2 if s.bilateral else 1) for s in self.segments.values())
         if abs(total - 1.0) > 1e-3:
             raise Invalid(
@@ -185,7 +207,7 @@ class WaterConfig(_Strict):
     water_density_kg_m3: Positive
     gravity_m_s2: Positive
     pool: PoolConfig
-    voxels_per_axis: Annotated[int, Field(ge=VOXELS_MIN, le=VOXELS_MAX)]
+    voxels_per_axis: Annotated[StrictInt, Field(ge=VOXELS_MIN, le=VOXELS_MAX)]
     fluid_model: FluidModel
     thesis_drag: ThesisDragConfig
     surface_drag: SurfaceDragConfig

@@ -80,21 +80,25 @@ def read_yaml(path: Path) -> tuple[Any, Source]:
         loader.dispose()
     lines: dict[Loc, int] = {}
     if node is not None:
-        _index_lines(node, (), lines)
+        _index_lines(node, (), lines, path)
     return data, Source(str(path), lines)
 
 
-def _index_lines(node: yaml.Node, loc: Loc, out: dict[Loc, int]) -> None:
+def _index_lines(node: yaml.Node, loc: Loc, out: dict[Loc, int], path: Path) -> None:
     out.setdefault(loc, node.start_mark.line + 1)
     if isinstance(node, yaml.MappingNode):
         for key, value in node.value:
             k = key.value if isinstance(key, yaml.ScalarNode) else str(key.value)
+            if (*loc, k) in out:  # YAML would silently keep the last one
+                where = f"{path}:{key.start_mark.line + 1}"
+                raise ConfigError(f"{where}: {_dotted((*loc, k))}: duplicate key (first on line "
+                                  f"{out[(*loc, k)]})")
             out[(*loc, k)] = key.start_mark.line + 1
-            _index_lines(value, (*loc, k), out)
+            _index_lines(value, (*loc, k), out, path)
     elif isinstance(node, yaml.SequenceNode):
         for i, item in enumerate(node.value):
             out[(*loc, i)] = item.start_mark.line + 1
-            _index_lines(item, (*loc, i), out)
+            _index_lines(item, (*loc, i), out, path)
 
 
 def validate(model: type[M], data: Any, source: Source) -> M:

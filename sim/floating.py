@@ -6,6 +6,7 @@
 from __future__ import annotations
 
 import logging
+import math
 import time
 from dataclasses import asdict, dataclass
 
@@ -13,6 +14,7 @@ import numpy as np
 
 from sim.body import Body
 from sim.config import WaterConfig
+from sim.errors import ConfigError
 from sim.pose import load_pose
 from sim.world import PRONE_QUAT, World
 
@@ -21,7 +23,7 @@ log = logging.getLogger(__name__)
 
 @dataclass(frozen=True)
 class FloatResult:
-    """Where the swimmer floats, averaged over the last ``average_s`` of the run.
+    """Where the swimmer floats, averaged over the end of the run.
 
     ``draft_m``: depth of its lowest point below the surface; ``equilibrium_height_m``: height of
     its centre of mass (negative: below the surface); ``roll_deg``, ``pitch_deg``: of the pelvis
@@ -42,19 +44,23 @@ class FloatResult:
 
 
 def float_swimmer(body: Body, water: WaterConfig, seconds: float, pose: str = "relaxed",
-                  average_s: float = 1.0, world: World | None = None) -> FloatResult:
-    """Drop ``body`` prone at the surface, hold ``pose`` with the PD servos, simulate ``seconds``.
+                  average_s: float | None = None, world: World | None = None) -> FloatResult:
+    """Drop ``body`` prone at the surface, hold ``pose`` with the PD servos, simulate ``seconds``
+    and average the measures over the last ``average_s`` (default: the second half).
 
-    Pass ``world`` to inspect the final state afterwards (it must be built from ``body`` and
-    ``water``).
+    Quadratic drag hardly damps small motions (and wave radiation, which damps a floating body
+    most, is not modelled), so the swimmer still bobs after 10 s; averaging over the second half
+    of a 10 s run lands within about 1% of the draft it settles at after minutes.
+    Pass ``world`` to inspect the final state afterwards (built from ``body`` and ``water``).
     """
-    if seconds <= 0:
-        raise ValueError(f"seconds must be positive (got {seconds})")
+    if not (math.isfinite(seconds) and seconds > 0):
+        raise ConfigError(f"--seconds must be a positive number of seconds (got {seconds})")
     world = world or World(body, water)
     targets = load_pose(body, pose)
     start = (0.25 * water.pool.length_m, 0.0, 0.0)
     world.place(start, PRONE_QUAT, targets)
     n_steps = max(1, round(seconds / world.dt_s))
+    average_s = seconds / 2 if average_s is None else average_s
     n_avg = min(n_steps, max(1, round(average_s / world.dt_s)))
     samples = np.empty((n_avg, 4))
     wall = time.perf_counter()

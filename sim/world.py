@@ -75,8 +75,14 @@ class World:
         self.water.apply(self.data)  # the first call also compiles or loads the kernel
 
     def set_targets(self, targets_rad: Mapping[str, float]) -> None:
-        """PD targets (radians) by DOF name; unnamed DOFs keep their targets."""
+        """PD targets (radians) by DOF name (``l_shoulder_flexion``); unnamed DOFs keep theirs.
+        Targets outside a joint's range are held at its limit by the servo's control range."""
         for name, value in targets_rad.items():
+            if name not in self._act:
+                raise ValueError(f"no joint {name!r} in this model; joints: "
+                                 f"{', '.join(self._act)}")
+            if not math.isfinite(value):
+                raise ValueError(f"target of {name} is {value}, not a finite angle")
             self.data.ctrl[self._act[name]] = value
 
     def joint_angles(self) -> dict[str, float]:

@@ -94,6 +94,15 @@ def test_right_side_mirrors_left(body):
      "segments.foot.parent: unknown segment 'shin'"),
     ("  kp_nm_per_rad_per_kg: 300", "  kp_nm_per_rad_per_kg: 300\n  kd: 3",
      "control.kd: unknown field 'kd'"),
+    ("mass_kg: 88.0", "mass_kg: .inf", "mass_kg: Input should be a finite number"),
+    ("    dofs: {flexion: [0, -1, 0]}\n  wrist:", "    dofs: {flexion: [0, 0, 0]}\n  wrist:",
+     "joints.elbow.dofs: Value error, the axis of 'flexion' is zero"),
+    ("  torso:\n    parent: pelvis", "  torso:\n    parent: head",
+     "segments.torso.parent: segments form a cycle: torso -> head -> torso"),
+    ("height_m: 1.93", "height_m: 1.80",
+     "height_m: the segments stand 1.930 m tall, not 1.8 m"),
+    ("mass_kg: 88.0", "mass_kg: 88.0\nmass_kg: 90.0",
+     "mass_kg: duplicate key (first on line"),
 ])
 def test_bad_swimmer_config_names_file_line_and_field(edited_config, old, new, message):
     path, line = edited_config("swimmer.yaml", old, new)
@@ -110,6 +119,13 @@ def test_bad_swimmer_config_names_file_line_and_field(edited_config, old, new, m
 def test_invalid_yaml_names_the_line(edited_config):
     path, _ = edited_config("water.yaml", "  depth_m: 2.0", "  depth_m: [2.0")
     with pytest.raises(ConfigError, match=rf"{path}:\d+: invalid YAML"):
+        WaterConfig.load(path)
+
+
+def test_voxels_must_be_a_whole_number(edited_config):
+    path, line = edited_config("water.yaml", "voxels_per_axis: 8", "voxels_per_axis: true")
+    with pytest.raises(ConfigError, match=rf"{path}:{line}: voxels_per_axis: Input should be "
+                                          r"a valid integer"):
         WaterConfig.load(path)
 
 

@@ -12,7 +12,7 @@ from sim import fluid
 from sim.body import lone_box
 from sim.config import WaterConfig
 from sim.world import World
-from tests.sim.reference import box_corners, submerged_volume
+from tests.sim.reference import box_corners, submerged_volume, surface_drag_brute_force
 
 RHO = 996.6
 G = 9.81
@@ -168,6 +168,31 @@ def test_surface_drag_is_resolution_independent(water_cfg):
         assert np.linalg.norm(f - f16) <= 0.05 * np.linalg.norm(f16), v
         if v >= 8:
             assert np.linalg.norm(t - t16) <= 0.05 * np.linalg.norm(t16), v
+
+
+def test_surface_drag_matches_patch_by_patch_numpy(water_cfg, body):
+    """The kernel (segment frame, rows, closed-form torques) against a plain world-frame numpy
+    loop over every patch, on the articulated swimmer in random, partly submerged states."""
+    world = World(body, _water(water_cfg, voxels_per_axis=3))
+    world.water.limit_dt_s = 0.0
+    m, d = world.model, world.data
+    t = world.water.tables
+    rng = np.random.default_rng(5)
+    vel = np.empty(6)
+    for _ in range(4):
+        _set_state(world, rng, depth=(-0.4, 0.2))
+        world.water.apply(d)
+        for i, name in enumerate(t.names):
+            b = d.body(name)
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, b.id, vel, 0)
+            R = b.xmat.reshape(3, 3)
+            # vel is at the COM: shift it to the frame origin for the reference
+            v_origin = vel[3:] + np.cross(vel[:3], b.xpos - b.xipos)
+            ref = surface_drag_brute_force(
+                b.xpos + R @ t.center[i], R, t.half[i], 3, v_origin, vel[:3], b.xpos, b.xipos,
+                t.open_[i], RHO, t.cd[i], water_cfg.surface_drag.skin_friction_coefficient)
+            got = world.water.wrench[i, fluid.PRESSURE:]
+            assert got == pytest.approx(ref, rel=1e-9, abs=1e-9), name
 
 
 def test_surface_drag_in_translation_is_the_flat_plate_law(water_cfg):

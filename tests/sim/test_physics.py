@@ -23,25 +23,35 @@ def _water(water_cfg, **kw):
     return water_cfg.model_copy(update=kw)
 
 
-def _settle_box(water_cfg, density, seconds, size=(0.4, 0.4, 0.2), **kw):
-    box = lone_box(size, density)
-    world = World(box, _water(water_cfg, **kw))
-    world.place((5.0, 0.0, 0.0), (1, 0, 0, 0))
-    world.step(round(seconds / world.dt_s))
+def _drop_box(water_cfg, density, size=(0.4, 0.4, 0.2), **kw):
+    """A box released 0.3 m above the water, tilted 17 degrees."""
+    world = World(lone_box(size, density), _water(water_cfg, **kw))
+    tilt = np.empty(4)
+    mujoco.mju_axisAngle2Quat(tilt, np.array([1.0, 0.3, 0.0]), 0.3)
+    world.place((5.0, 0.0, 0.3), tilt)
     return world
 
 
 @pytest.mark.parametrize("model", ["surface", "thesis"])
 def test_half_density_box_floats_half_submerged(water_cfg, model):
-    world = _settle_box(water_cfg, 500.0, 8.0, fluid_model=model)
-    draft = -world.lowest_point_m()
+    """Dropped, it bobs about Archimedes' draft; quadratic drag damps small motions only slowly
+    (no wave radiation is modelled), so the draft is averaged over 20-60 s."""
+    world = _drop_box(water_cfg, 500.0, fluid_model=model)
+    world.step(round(20.0 / world.dt_s))
+    drafts, speeds = [], []
+    for _ in range(round(40.0 / world.dt_s)):
+        world.step()
+        drafts.append(-world.lowest_point_m())
+        speeds.append(np.abs(world.data.qvel).max())
     expected = 0.2 * 500.0 / water_cfg.water_density_kg_m3  # Archimedes
-    assert draft == pytest.approx(expected, rel=0.02)
-    assert np.abs(world.data.qvel).max() < 0.01  # at rest
+    print(f"\n{model}: mean draft {np.mean(drafts):.5f} m, Archimedes {expected:.5f} m")
+    assert np.mean(drafts) == pytest.approx(expected, rel=0.02)
+    assert np.mean(speeds[-500:]) < 0.05  # coming to rest
 
 
 def test_denser_box_sinks(water_cfg):
-    world = _settle_box(water_cfg, 1100.0, 6.0)
+    world = _drop_box(water_cfg, 1100.0)
+    world.step(round(8.0 / world.dt_s))
     floor = -water_cfg.pool.depth_m
     assert world.lowest_point_m() == pytest.approx(floor, abs=0.01)  # resting on the floor
 
@@ -101,7 +111,26 @@ def test_relaxed_swimmer_waterline_is_archimedes(water_cfg, body):
     print(f"\nrelaxed swimmer: draft {result.draft_m:.4f} m, analytic waterline "
           f"{shift * 1000:+.1f} mm away, pitch {result.pitch_deg:.1f} deg")
     assert abs(shift) <= 0.03 * result.draft_m
-    assert abs(result.roll_deg) < 1.0  # left-right symmetric body: no roll
+
+
+def test_rolled_swimmer_rights_itself(water_cfg, body):
+    """Released rolled 20 degrees, the prone swimmer's buoyancy rolls it back level."""
+    world = World(body, water_cfg)
+    roll = np.empty(4)
+    mujoco.mju_axisAngle2Quat(roll, np.array([1.0, 0.0, 0.0]), math.radians(20))
+    quat = np.empty(4)
+    mujoco.mju_mulQuat(quat, roll, np.array(PRONE_QUAT))
+    world.place((10.0, 0.0, 0.0), quat, load_pose(body, "relaxed"))
+    assert world.roll_pitch_deg()[0] == pytest.approx(20.0, abs=1e-6)
+    world.step(round(20.0 / world.dt_s))
+    rolls = []
+    for _ in range(round(10.0 / world.dt_s)):
+        world.step()
+        rolls.append(world.roll_pitch_deg()[0])
+    print(f"\nrolled 20 deg: after 20-30 s roll {np.mean(rolls):+.2f} deg on average, "
+          f"at most {np.abs(rolls).max():.2f}")
+    assert abs(np.mean(rolls)) < 1.0
+    assert np.abs(rolls).max() < 5.0
 
 
 def test_towed_streamlined_swimmer_feels_passive_drag(water_cfg, body):
@@ -171,10 +200,23 @@ def test_same_config_gives_bit_identical_trajectories(water_cfg, body):
     assert not np.array_equal(a, c)
 
 
-def test_thesis_joint_set_floats_too(water_cfg, swimmer_cfg):
-    body = build_body(swimmer_cfg, "thesis")
-    r = float_swimmer(body, _water(water_cfg, fluid_model="thesis"), 3.0)
-    assert 0.1 < r.draft_m < 1.0
+def test_joint_set_does_not_change_the_float(water_cfg, swimmer_cfg, body):
+    """The joint sets differ in hinges, not in masses or shapes: the relaxed swimmer floats the
+    same with either (the extra hinges of `human` rest at 0)."""
+    human = float_swimmer(body, water_cfg, 5.0)
+    thesis = float_swimmer(build_body(swimmer_cfg, "thesis"), water_cfg, 5.0)
+    assert thesis.draft_m == pytest.approx(human.draft_m, rel=1e-6)
+    assert thesis.pitch_deg == pytest.approx(human.pitch_deg, abs=1e-4)
+
+
+def test_non_finite_water_force_raises(water_cfg, body):
+    world = World(body, water_cfg)
+    world.place((10.0, 0.0, 0.0))
+    world.step(3)
+    world.water.volume[world.water.tables.names.index("l_calf")] = math.nan
+    with pytest.raises(SimulationDiverged, match=r"at step 3 \(t = 0\.030 s\) in body 'l_calf': "
+                                                 r"the water force on it is not finite"):
+        world.step()
 
 
 def test_divergence_raises_with_step_and_body(water_cfg, body):
