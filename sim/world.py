@@ -46,6 +46,24 @@ class World:
         self._root_dof = self.model.joint(ROOT_JOINT).dofadr[0]
         self._act = {self.model.actuator(i).name: i for i in range(self.model.nu)}
         self._qpos_of = {d.name: self.model.joint(d.name).qposadr[0] for d in body.dofs}
+        m = self.model
+        # the servos' own gains, so that scale_gains() always scales from them
+        self._kp0 = {n: float(m.actuator_gainprm[i, 0]) for n, i in self._act.items()}
+        self._damping0 = {n: float(m.dof_damping[m.joint(n).dofadr[0]]) for n in self._act}
+
+    @property
+    def joint_names(self) -> list[str]:
+        """The hinge degrees of freedom, in model order."""
+        return list(self._qpos_of)
+
+    def scale_gains(self, scale: Mapping[str, float]) -> None:
+        """Scale kp and the damping of the named DOFs (1 restores the configured gains)."""
+        m = self.model
+        for name, s in scale.items():
+            i = self._act[name]
+            m.actuator_gainprm[i, 0] = s * self._kp0[name]
+            m.actuator_biasprm[i, 1] = -s * self._kp0[name]
+            m.dof_damping[m.joint(name).dofadr[0]] = s * self._damping0[name]
 
     @property
     def dt_s(self) -> float:
