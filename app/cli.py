@@ -11,11 +11,11 @@ from typing import Annotated
 
 import typer
 
-from app.files import atomic_write_text
 from sim import configio
 from sim.body import build_body
 from sim.config import SwimmerConfig, WaterConfig
 from sim.errors import StrokelabError
+from sim.files import atomic_write_text
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="strokelab: a physics-based reference swimmer and motion analysis for "
@@ -92,6 +92,90 @@ def float_(
         f"draft {r.draft_m:.3f} m, centre of mass at {r.equilibrium_height_m:+.3f} m, "
         f"roll {r.roll_deg:+.1f} deg, pitch {r.pitch_deg:+.1f} deg (head up +), "
         f"{r.realtime_factor:.0f}x real time")
+
+
+SUMMARY_KEYS = ("style", "distance_m", "time_s", "reached_target", "mean_speed_mps", "speed_cv",
+                "stroke_rate_cpm", "stroke_length_m", "cycles", "max_roll_deg",
+                "realtime_factor", "voxels_per_axis", "fluid_model", "breathing")
+
+
+def _parse_target(text: str | None) -> tuple[float, float] | None:
+    if text is None:
+        return None
+    try:
+        x, y = (float(v) for v in text.split(","))
+    except ValueError:
+        raise StrokelabError(f"--target takes X,Y in metres from the start (ahead, left), "
+                             f"like 25,5 (got {text!r})") from None
+    return x, y
+
+
+@app.command()
+def simulate(
+    style: Annotated[str, typer.Option("--style", help="Style name (sample_configs/styles/) "
+                                                       "or a style YAML file.")],
+    distance: Annotated[float | None, typer.Option("--distance", help="Metres to swim down "
+                                                                      "the lane.")] = None,
+    seconds: Annotated[float | None, typer.Option("--seconds", help="Swim for this long "
+                                                                    "instead.")] = None,
+    cycle: Annotated[float | None, typer.Option("--cycle", help="Cycle duration (s) "
+                                                                "[default: the style's].")] = None,
+    voxels: VoxelsOpt = None,
+    fluid: FluidOpt = None,
+    breathing: Annotated[str | None, typer.Option(
+        "--breathing", help="Pattern of sample_configs/breathing.yaml, off, or a pattern "
+                            "YAML [default: the style's].")] = None,
+    target: Annotated[str | None, typer.Option(
+        "--target", help="X,Y on the water (m) from the start: ahead, left.")] = None,
+    out: Annotated[Path | None, typer.Option("--out", help="Write the Trajectory (.npz).")]
+    = None,
+    swimmer: SwimmerOpt = None,
+    water: WaterOpt = None,
+    as_json: JsonOpt = False,
+) -> None:
+    """Swim a style toward a target and report speed, stroke rate and roll."""
+    import pydantic
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from sim.swim import SwimConfig
+    from sim.swim import simulate as run
+
+    if distance is None and seconds is None and target is None:
+        distance = 25.0
+    try:
+        config = SwimConfig(style=style, distance_m=distance, seconds=seconds,
+                            cycle_duration_s=cycle, voxels_per_axis=voxels,
+                            fluid_model=fluid.value if fluid else None, breathing=breathing,
+                            target_m=_parse_target(target), swimmer=swimmer, water=water)
+    except pydantic.ValidationError as e:
+        first = e.errors()[0]
+        flag = {"distance_m": "--distance", "seconds": "--seconds",
+                "cycle_duration_s": "--cycle"}.get(str(first["loc"][0]), str(first["loc"][0]))
+        raise StrokelabError(f"{flag}: {first['msg']} (got {first.get('input')!r})") from None
+    if out is not None and out.suffix != ".npz":
+        raise StrokelabError(f"--out {out}: a trajectory file ends in .npz")
+    if out is not None and not out.parent.exists():
+        raise StrokelabError(f"--out {out}: no such folder {out.parent}")
+    if as_json or not sys.stderr.isatty():
+        traj = run(config)
+    else:
+        with Progress(TextColumn(f"swimming {style}"), BarColumn(), TimeRemainingColumn(),
+                      transient=True) as bar:
+            task = bar.add_task("swim", total=1.0)
+            traj = run(config, progress=lambda f: bar.update(task, completed=f))
+    if out is not None:
+        traj.save(out)
+    s = traj.metadata["summary"]
+    if as_json:
+        typer.echo(json.dumps({k: s[k] for k in SUMMARY_KEYS}))
+        return
+    typer.echo(
+        f"{s['style']}: {s['distance_m']:.1f} m in {s['time_s']:.1f} s "
+        f"({'reached' if s['reached_target'] else 'did not reach'} the target), "
+        f"{s['mean_speed_mps']:.2f} m/s (cv {s['speed_cv']:.2f}), "
+        f"{s['stroke_rate_cpm']:.1f} cycles/min, {s['stroke_length_m']:.2f} m/cycle, "
+        f"max roll {s['max_roll_deg']:.0f} deg, {s['realtime_factor']:.0f}x real time"
+        + (f"; wrote {out}" if out else ""))
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -6,18 +6,20 @@
 start_m: [2.0, 0.0]
 # The default target is straight down the lane, `distance` ahead of the start. Targets given by
 # the user (--target X,Y) are relative to the start too: X ahead, Y to the left.
-# The target counts as reached when the head comes within this radius of it, or passes it.
-reach_radius_m: 0.5
+# The target is reached when the head comes within this radius of it; a swim that passes it
+# farther away stops half a second after its closest approach, not reached.
+reach_radius_m: 1.0
 # A swim without target time stops after distance / this speed (it has failed to get there).
 min_speed_mps: 0.25
 
-# Balance (thesis 3.4.3, rollErr): the trunk's roll about the lane, off the style's (0 prone,
-# 180 supine), turns the waist's rotation target by -roll_gain * roll error.
+# Balance (thesis 3.4.3, rollErr): the pelvis' roll about the lane, off the style's (0 prone,
+# 180 supine), turns the waist's rotation target by roll_gain * roll error (capped).
 roll_gain: 1.0
-# Steering (yawErr): the heading error toward the target bends the waist sideways by
-# yaw_gain * yaw error; both offsets are capped at max_offset_deg.
+max_roll_offset_deg: 30
+# Steering (yawErr): the angle between the pelvis' heading and the target bends the waist
+# sideways by yaw_gain * yaw error, away from the target (see sim/control.py), capped.
 yaw_gain: 1.0
-max_offset_deg: 30
+max_yaw_offset_deg: 10
 
 # Samples per second written to the Trajectory.
 record_hz: 50

@@ -10,6 +10,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from sim.breathing import Breathing
 from sim.style import Style
 from sim.world import World
@@ -27,7 +29,8 @@ def wrap_angle(a: float) -> float:
 class FeedbackGains:
     roll_gain: float  # rad of waist rotation per rad of roll error
     yaw_gain: float  # rad of waist lateral bending per rad of heading error
-    max_offset_rad: float
+    max_roll_offset_rad: float
+    max_yaw_offset_rad: float
 
 
 class Controller:
@@ -44,7 +47,6 @@ class Controller:
         self._yaw_dof = WAIST_YAW_DOF if WAIST_YAW_DOF in world.joint_names else None
         self._ids = {n: m.joint(n).id for n in (self._roll_dof, self._yaw_dof) if n}
         self._pelvis = world.body.root.name
-        self._head = "head"
         self._lungs = world.body.lungs[0] if world.body.lungs else None
         self.pose_index = -1
         self.cycle_index = 0
@@ -52,6 +54,11 @@ class Controller:
         self.yaw_error = 0.0
         self.density = breathing.inhaled_kg_m3
         world.scale_gains(style.gain_scale)
+        # each key-pose as a control vector in actuator order; feedback adds to two entries
+        order = world.actuator_names
+        self._pose_ctrl = [np.array([p[n] for n in order]) for p in style.targets]
+        self._act = {n: order.index(n) for n in (self._roll_dof, self._yaw_dof) if n}
+
 
     def update(self) -> None:
         """Call before each step: key-pose from the clock, feedback from the state."""
@@ -60,26 +67,32 @@ class Controller:
         states = t / self.style.pose_duration_s
         self.cycle_index = int(states // self.style.n_poses)
         self.pose_index = int(states) % self.style.n_poses
-        targets = dict(self.style.targets[self.pose_index])
+        ctrl = d.ctrl
+        ctrl[:] = self._pose_ctrl[self.pose_index]
         roll, _ = w.roll_pitch_deg()
         self.roll_error = wrap_angle(math.radians(roll) - self.roll_ref)
-        head = d.body(self._head).xpos
-        pelvis = d.body(self._pelvis).xpos
-        heading = math.atan2(head[1] - pelvis[1], head[0] - pelvis[0])
-        goal = math.atan2(self.target[1] - pelvis[1], self.target[0] - pelvis[0])
+        # heading: the pelvis' long axis on the water (the thesis' head - pelvis would include
+        # the waist's own bend, which the steering itself sets, and so hide a drift)
+        R = d.body(self._pelvis).xmat
+        heading = math.atan2(R[5], R[2])  # standing z axis of the pelvis: (R[0,2], R[1,2])
+        head = d.body("head").xpos  # aim from the head, which leads the body to the target
+        goal = math.atan2(self.target[1] - head[1], self.target[0] - head[0])
         self.yaw_error = wrap_angle(goal - heading)
-        cap = self.gains.max_offset_rad
         if self._roll_dof:
+            cap = self.gains.max_roll_offset_rad
             # the waist's axis in the world tells which way a positive angle turns the trunk
             sign = math.copysign(1.0, d.xaxis[self._ids[self._roll_dof]][0])
             off = self.gains.roll_gain * self.roll_error * sign
-            targets[self._roll_dof] += max(-cap, min(cap, off))
+            ctrl[self._act[self._roll_dof]] += max(-cap, min(cap, off))
         if self._yaw_dof:
+            # The trunk bends AWAY from the target: the pelvis, whose heading is measured,
+            # answers a bend of the trunk first by turning the other way (reaction through the
+            # waist), and that is what swings the body toward the target (measured: bending
+            # toward it made the front crawl drift 11 m sideways in 25 m; away, 0.1 m).
+            cap = self.gains.max_yaw_offset_rad
             sign = math.copysign(1.0, d.xaxis[self._ids[self._yaw_dof]][2])
-            off = self.gains.yaw_gain * self.yaw_error * sign
-            targets[self._yaw_dof] += max(-cap, min(cap, off))
-        w.set_targets(targets)
+            off = -self.gains.yaw_gain * self.yaw_error * sign
+            ctrl[self._act[self._yaw_dof]] += max(-cap, min(cap, off))
         if self._lungs:
             self.density = self.breathing.density(t)
             w.water.set_density(self._lungs, self.density)
-

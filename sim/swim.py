@@ -37,6 +37,9 @@ from sim.world import PRONE_QUAT, World
 log = logging.getLogger(__name__)
 
 
+_NEAR_M = 3.0  # within this distance of the target, moving away again ends the swim
+
+
 class SwimSettings(_Strict):
     """``sample_configs/swim.yaml``."""
 
@@ -45,7 +48,8 @@ class SwimSettings(_Strict):
     min_speed_mps: Annotated[float, Field(gt=0)]
     roll_gain: Annotated[float, Field(ge=0)]
     yaw_gain: Annotated[float, Field(ge=0)]
-    max_offset_deg: Annotated[float, Field(ge=0, le=90)]
+    max_roll_offset_deg: Annotated[float, Field(ge=0, le=90)]
+    max_yaw_offset_deg: Annotated[float, Field(ge=0, le=90)]
     record_hz: Annotated[float, Field(gt=0)]
 
     @classmethod
@@ -111,16 +115,17 @@ def simulate(config: SwimConfig,
                           f"{pool.length_m:g} m pool; set a longer pool in the water config)")
     if not (0.5 <= target[0] <= pool.length_m - 0.5
             and abs(target[1]) <= pool.width_m / 2 - 0.5):
-        raise ConfigError(f"target {tuple(target_rel)} m from the start lies outside the pool "
-                          f"({pool.length_m:g} x {pool.width_m:g} m, start at "
-                          f"{tuple(start)})")
+        raise ConfigError(f"target ({target_rel[0]:g}, {target_rel[1]:g}) m from the start "
+                          f"lies outside the pool ({pool.length_m:g} x {pool.width_m:g} m, "
+                          f"the start at x = {start[0]:g}, y = {start[1]:g} m)")
 
     world = World(body, water_cfg)
     lungs = body.lungs or (body.root.name, body.root.density_kg_m3, body.root.density_kg_m3)
     breathing = load_breathing(config.breathing or style.breathing, style.n_poses,
                                style.pose_duration_s, lungs[1], lungs[2])
     gains = FeedbackGains(settings.roll_gain, settings.yaw_gain,
-                          math.radians(settings.max_offset_deg))
+                          math.radians(settings.max_roll_offset_deg),
+                          math.radians(settings.max_yaw_offset_deg))
     world.place((start[0], start[1], 0.0), _start_quat(style.orientation))
     controller = Controller(world, style, breathing, tuple(target), gains)
 
@@ -131,10 +136,11 @@ def simulate(config: SwimConfig,
     n_steps = math.ceil(t_end / world.dt_s)
     every = max(1, round(1.0 / (settings.record_hz * world.dt_s)))
     rec = _Recorder(world, n_steps // every + 2)
-    m, d = world.model, world.data
+    d = world.data
     head = d.body("head")
-    to_target = target_rel / np.linalg.norm(target_rel)
     reached = False
+    closest = math.inf
+    growing = 0  # samples since the distance to the target last shrank
     wall = time.perf_counter()
     for step in range(n_steps):
         controller.update()
@@ -142,10 +148,14 @@ def simulate(config: SwimConfig,
             rec.sample(controller)
         world.step()
         if config.seconds is None:
-            h = head.xpos[:2]
-            if (np.hypot(*(h - target)) <= settings.reach_radius_m
-                    or (h - target) @ to_target >= 0.0):
+            dist = math.hypot(head.xpos[0] - target[0], head.xpos[1] - target[1])
+            if dist <= settings.reach_radius_m:
                 reached = True
+                break
+            # near the target and past the closest approach for half a second: missed it
+            growing = 0 if dist < closest else growing + 1
+            closest = min(closest, dist)
+            if closest < _NEAR_M and growing * world.dt_s > 0.5:
                 break
         if progress is not None and step % 100 == 0:
             progress(step / n_steps)
@@ -153,7 +163,7 @@ def simulate(config: SwimConfig,
     controller.update()
     rec.sample(controller)
     if config.seconds is not None:
-        reached = bool(np.hypot(*(head.xpos[:2] - target)) <= settings.reach_radius_m)
+        reached = bool(math.hypot(*(head.xpos[:2] - target)) <= settings.reach_radius_m)
     traj = rec.trajectory(style)
     summary = summarize(traj, style, start=start, reached=reached,
                         realtime_factor=d.time / max(wall, 1e-9))

@@ -9,8 +9,6 @@ and orientations), so a renderer needs nothing but this file.
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from sim.errors import StrokelabError
+from sim.files import atomic_path
 
 FORMAT = "strokelab.trajectory/1"
 _ARRAYS = ("t", "box_pos", "box_quat", "box_half_size", "keypoints", "joint_angles",
@@ -79,21 +78,15 @@ class Trajectory:
         path = Path(path)
         if path.suffix != ".npz":
             raise TrajectoryError(f"{path}: a trajectory file ends in .npz")
-        if not path.parent.exists():
-            raise TrajectoryError(f"{path.parent}: no such folder for the trajectory")
         arrays = {k: getattr(self, k) for k in _ARRAYS}
         arrays.update({k: np.array(getattr(self, k), dtype=str) for k in _NAMES})
         arrays["format"] = np.array(FORMAT)
         arrays["metadata"] = np.array(json.dumps(self.metadata))
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-        os.close(fd)
         try:
-            with open(tmp, "wb") as f:
+            with atomic_path(path) as tmp, open(tmp, "wb") as f:
                 np.savez_compressed(f, **arrays)
-            os.replace(tmp, path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        except OSError as e:
+            raise TrajectoryError(f"cannot write {path}: {e}") from None
         return path
 
     @classmethod

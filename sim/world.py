@@ -52,6 +52,11 @@ class World:
         self._damping0 = {n: float(m.dof_damping[m.joint(n).dofadr[0]]) for n in self._act}
 
     @property
+    def actuator_names(self) -> list[str]:
+        """The PD servos (one per hinge, named after it), in actuator order."""
+        return list(self._act)
+
+    @property
     def joint_names(self) -> list[str]:
         """The hinge degrees of freedom, in model order."""
         return list(self._qpos_of)

@@ -1,32 +1,38 @@
-# Front crawl: six key-poses per arm cycle (thesis 3.4.1), left arm given, the right arm half a
-# cycle later; a six-beat flutter kick (legs alternate every key-pose).
+# Front crawl: eight key-poses per arm cycle, the left arm given, the right arm half a cycle
+# (four poses) later; a two-beat-per-pose flutter kick (each leg alternates every key-pose, the
+# legs in opposition). Sources: Maglischo (2003) Swimming Fastest, ch. 7 (entry, downsweep/catch,
+# insweep/pull, upsweep/push, release, recovery); Psycharakis & Sanders (2010) J Sports Sci
+# 28:535 (shoulder roll 45-60 degrees each side); Deschodt et al. (1999) Eur J Appl Physiol 80:192
+# (kick amplitude); elite stroke rates 45-55 cycles/min (Craig & Pendergast 1979).
+#
+# How the arm moves with this body's hinges (flexion, then abduction, then humeral rotation):
+# under water the arm sweeps by flexion alone, 170 (forward) -> 90 (straight down) -> 15 (back at
+# the hip), elbow nearly straight: with the arm forward, bending the elbow would lift the hand
+# (its flexion plane faces up), so this is a straight-arm pull. Out of the water the arm lifts by
+# extension (-45), swings out to the side (abduction 88, the gimbal pole) where flexion can
+# unwind from -30 to 170 while only twisting the arm, then comes forward (abduction 30 -> 5).
+# The trunk rolls 35 degrees toward the recovering arm (waist_rotation), lifting it clear.
+# Gains: the shoulder's servo at 0.4 of its default, which lowers its damping (kp dt of the stable
+# PD, see docs/physics.md) so that the arm can recover fast enough; measured best at 1.3 s.
 orientation: prone
-cycle_duration_s: 1.2
+cycle_duration_s: 1.3
 alternate: true
 breathing: crawl_every_2nd
-gain_scale: {}
+gain_scale: {shoulder: 0.4, elbow: 0.5, waist: 1.0}
 key_poses:
   - phase: entry
-    targets: {l_shoulder_flexion: 175, l_shoulder_abduction: 5, l_elbow_flexion: 10,
-              waist_rotation: 0,
-              l_hip_flexion: 15, l_knee_flexion: 20, l_ankle_plantarflexion: 70}
+    targets: {l_shoulder_flexion: 170, l_shoulder_abduction: 5, l_elbow_flexion: 5, waist_rotation: -30, l_hip_flexion: 8, l_knee_flexion: 5, l_ankle_plantarflexion: 70}
   - phase: catch
-    targets: {l_shoulder_flexion: 140, l_shoulder_rotation: 40, l_elbow_flexion: 50,
-              waist_rotation: -30,
-              l_hip_flexion: -5, l_knee_flexion: 5, l_ankle_plantarflexion: 70}
+    targets: {l_shoulder_flexion: 145, l_shoulder_abduction: 0, l_elbow_flexion: 5, waist_rotation: -35, l_hip_flexion: -3, l_knee_flexion: 20, l_ankle_plantarflexion: 70}
   - phase: pull
-    targets: {l_shoulder_flexion: 90, l_shoulder_rotation: 40, l_elbow_flexion: 90,
-              waist_rotation: -30,
-              l_hip_flexion: 15, l_knee_flexion: 20, l_ankle_plantarflexion: 70}
+    targets: {l_shoulder_flexion: 90, l_shoulder_abduction: 0, l_elbow_flexion: 5, waist_rotation: -35, l_hip_flexion: 8, l_knee_flexion: 5, l_ankle_plantarflexion: 70}
   - phase: push
-    targets: {l_shoulder_flexion: 10, l_elbow_flexion: 20,
-              waist_rotation: 0,
-              l_hip_flexion: -5, l_knee_flexion: 5, l_ankle_plantarflexion: 70}
+    targets: {l_shoulder_flexion: 15, l_shoulder_abduction: 0, l_elbow_flexion: 5, waist_rotation: -20, l_hip_flexion: -3, l_knee_flexion: 20, l_ankle_plantarflexion: 70}
   - phase: exit
-    targets: {l_shoulder_flexion: -20, l_shoulder_abduction: 88, l_elbow_flexion: 80,
-              waist_rotation: 30,
-              l_hip_flexion: 15, l_knee_flexion: 20, l_ankle_plantarflexion: 70}
+    targets: {l_shoulder_flexion: -45, l_shoulder_abduction: 20, l_elbow_flexion: 30, waist_rotation: 30, l_hip_flexion: 8, l_knee_flexion: 5, l_ankle_plantarflexion: 70}
   - phase: recovery
-    targets: {l_shoulder_flexion: 175, l_shoulder_abduction: 88, l_elbow_flexion: 60,
-              waist_rotation: 30,
-              l_hip_flexion: -5, l_knee_flexion: 5, l_ankle_plantarflexion: 70}
+    targets: {l_shoulder_flexion: -30, l_shoulder_abduction: 88, l_elbow_flexion: 40, waist_rotation: 35, l_hip_flexion: -3, l_knee_flexion: 20, l_ankle_plantarflexion: 70}
+  - phase: recovery
+    targets: {l_shoulder_flexion: 170, l_shoulder_abduction: 88, l_elbow_flexion: 30, waist_rotation: 35, l_hip_flexion: 8, l_knee_flexion: 5, l_ankle_plantarflexion: 70}
+  - phase: recovery
+    targets: {l_shoulder_flexion: 175, l_shoulder_abduction: 30, l_elbow_flexion: 20, waist_rotation: 20, l_hip_flexion: -3, l_knee_flexion: 20, l_ankle_plantarflexion: 70}
