@@ -14,7 +14,7 @@ $(STAMP): pyproject.toml constraints.txt apt-packages.txt scripts/setup.sh
 	@bash scripts/setup.sh
 
 run: $(STAMP)
-	$(VENV)/bin/strokelab float --seconds 10
+	$(VENV)/bin/strokelab simulate --style front_crawl --distance 25
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .
@@ -24,6 +24,7 @@ test: $(STAMP) lint
 
 bench: $(STAMP)
 	$(PY) bench/fluid.py
+	$(PY) bench/swim.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache

@@ -77,3 +77,33 @@ def test_console_script_usage_error_has_no_traceback():
     assert r.returncode == 2
     assert "Invalid value for '--fluid'" in r.stderr
     assert "Traceback" not in r.stderr
+
+
+SIMULATE_KEYS = {"style", "distance_m", "time_s", "reached_target", "mean_speed_mps",
+                 "speed_cv", "stroke_rate_cpm", "stroke_length_m", "cycles", "max_roll_deg",
+                 "realtime_factor", "voxels_per_axis", "fluid_model", "breathing"}
+
+
+def test_simulate_json_has_exactly_the_keys_and_writes_the_trajectory(tmp_path, capsys):
+    out = tmp_path / "run.npz"
+    assert main(["simulate", "--style", "front_crawl", "--seconds", "3", "--voxels", "6",
+                 "--breathing", "off", "--out", str(out), "--json"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert set(s) == SIMULATE_KEYS
+    assert s["voxels_per_axis"] == 6 and s["breathing"] == "off"
+    from sim.trajectory import Trajectory
+
+    assert Trajectory.load(out).metadata["summary"]["time_s"] == pytest.approx(s["time_s"])
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["simulate", "--style", "frog"], "unknown style 'frog'; available: backstroke"),
+    (["simulate", "--style", "front_crawl", "--cycle", "0"], "--cycle: Input should be greater "
+                                                             "than 0"),
+    (["simulate", "--style", "front_crawl", "--target", "ten,5"], "--target takes X,Y"),
+    (["simulate", "--style", "front_crawl", "--distance", "80"], "longer than the pool"),
+    (["simulate", "--style", "front_crawl", "--out", "run.txt"], "ends in .npz"),
+])
+def test_simulate_bad_input(capsys, args, message):
+    assert main(args) == 2
+    assert message in capsys.readouterr().err

@@ -1,0 +1,85 @@
+"""Swims: the Trajectory contract, stroke rate, steering, determinism, bad requests."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sim import SwimConfig, Trajectory, simulate
+from sim.errors import ConfigError
+from sim.trajectory import TrajectoryError
+
+
+@pytest.fixture(scope="module")
+def crawl():
+    return simulate(SwimConfig(style="front_crawl", seconds=10.0))
+
+
+def test_trajectory_holds_the_contract(crawl, body):
+    T = len(crawl)
+    assert crawl.box_pos.shape == (T, 15, 3) and crawl.box_quat.shape == (T, 15, 4)
+    assert crawl.box_half_size.shape == (15, 3)
+    assert crawl.keypoints.shape == (T, 18, 3) and len(crawl.keypoint_names) == 18
+    assert crawl.joint_angles.shape == (T, len(body.dofs))
+    assert set(crawl.key_pose) == set(range(len(crawl.phase_names)))
+    assert crawl.cycle[-1] == int(10.0 // crawl.metadata["cycle_duration_s"])
+    assert np.all(np.diff(crawl.t) > 0) and np.isfinite(crawl.keypoints).all()
+    np.testing.assert_allclose(np.linalg.norm(crawl.box_quat, axis=2), 1.0, atol=1e-9)
+    for key in ("style", "cycle_duration_s", "voxels_per_axis", "fluid_model", "breathing",
+                "config", "summary"):
+        assert key in crawl.metadata
+
+
+def test_stroke_rate_is_measured_from_the_hands(crawl):
+    """60 / cycle_duration within 2%, found in the hand's motion, not the state machine."""
+    s = crawl.metadata["summary"]
+    expected = 60.0 / crawl.metadata["cycle_duration_s"]
+    assert s["stroke_rate_cpm"] == pytest.approx(expected, rel=0.02)
+
+
+def test_save_and_load_round_trip(crawl, tmp_path):
+    path = crawl.save(tmp_path / "crawl.npz")
+    back = Trajectory.load(path)
+    for name in ("t", "box_pos", "keypoints", "joint_angles", "key_pose", "torso_density"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(crawl, name))
+    assert back.keypoint_names == crawl.keypoint_names and back.metadata == crawl.metadata
+    assert [p.name for p in tmp_path.iterdir()] == ["crawl.npz"]  # no temporary left
+
+
+def test_loading_something_else_fails_clearly(tmp_path):
+    junk = tmp_path / "junk.npz"
+    junk.write_bytes(b"not a zip")
+    with pytest.raises(TrajectoryError, match="not a readable trajectory"):
+        Trajectory.load(junk)
+    other = tmp_path / "other.npz"
+    np.savez(other, x=np.zeros(3))
+    with pytest.raises(TrajectoryError, match="not a strokelab trajectory"):
+        Trajectory.load(other)
+    with pytest.raises(TrajectoryError, match="no such trajectory file"):
+        Trajectory.load(tmp_path / "missing.npz")
+
+
+def test_same_config_same_swim():
+    a = simulate(SwimConfig(style="butterfly", seconds=3.0))
+    b = simulate(SwimConfig(style="butterfly", seconds=3.0))
+    np.testing.assert_array_equal(a.joint_angles, b.joint_angles)
+    np.testing.assert_array_equal(a.box_pos, b.box_pos)
+
+
+@pytest.mark.parametrize(("kw", "message"), [
+    ({"distance_m": 60.0}, "--distance 60 m is longer than the pool allows"),
+    ({"target_m": (10.0, 20.0)}, "target (10, 20) m from the start lies outside the pool"),
+    ({"target_m": (-5.0, 0.0)}, "lies outside the pool"),
+])
+def test_impossible_swims_are_refused(kw, message):
+    with pytest.raises(ConfigError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        simulate(SwimConfig(style="front_crawl", **kw))
+
+
+@pytest.mark.slow
+def test_front_crawl_swims_25_m_like_a_swimmer():
+    s = simulate(SwimConfig(style="front_crawl", distance_m=25.0)).metadata["summary"]
+    print(f"\nfront crawl 25 m: {s}")
+    assert s["reached_target"]
+    assert s["max_roll_deg"] < 90.0  # stays prone
+    assert s["mean_speed_mps"] >= 0.95
