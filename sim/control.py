@@ -29,6 +29,7 @@ def wrap_angle(a: float) -> float:
 class FeedbackGains:
     roll_gain: float  # rad of waist rotation per rad of roll error
     yaw_gain: float  # rad of waist lateral bending per rad of heading error
+    line_gain_per_m: float  # how hard the goal heading turns back toward the line
     max_roll_offset_rad: float
     max_yaw_offset_rad: float
 
@@ -37,9 +38,11 @@ class Controller:
     """Sets the PD targets and the torso density of ``world`` from time, style and state."""
 
     def __init__(self, world: World, style: Style, breathing: Breathing,
-                 target_xy_m: tuple[float, float], gains: FeedbackGains):
+                 target_xy_m: tuple[float, float], gains: FeedbackGains,
+                 start_xy_m: tuple[float, float] | None = None):
         self.world, self.style, self.breathing = world, style, breathing
         self.target = target_xy_m
+        self.start = start_xy_m or tuple(world.data.body(world.body.root.name).xpos[:2])
         self.gains = gains
         self.roll_ref = 0.0 if style.orientation == "prone" else math.pi
         m = world.model
@@ -75,8 +78,13 @@ class Controller:
         # the waist's own bend, which the steering itself sets, and so hide a drift)
         R = d.body(self._pelvis).xmat
         heading = math.atan2(R[5], R[2])  # standing z axis of the pelvis: (R[0,2], R[1,2])
-        head = d.body("head").xpos  # aim from the head, which leads the body to the target
-        goal = math.atan2(self.target[1] - head[1], self.target[0] - head[0])
+        # the goal heading follows the line from the start to the target: the line's own
+        # heading, turned back toward it by atan(line_gain * the head's distance from it)
+        head = d.body("head").xpos
+        sx, sy = self.start
+        lx, ly = self.target[0] - sx, self.target[1] - sy
+        cross = ((head[0] - sx) * ly - (head[1] - sy) * lx) / math.hypot(lx, ly)  # > 0: right
+        goal = math.atan2(ly, lx) + math.atan(self.gains.line_gain_per_m * cross)
         self.yaw_error = wrap_angle(goal - heading)
         if self._roll_dof:
             cap = self.gains.max_roll_offset_rad

@@ -48,6 +48,7 @@ class SwimSettings(_Strict):
     min_speed_mps: Annotated[float, Field(gt=0)]
     roll_gain: Annotated[float, Field(ge=0)]
     yaw_gain: Annotated[float, Field(ge=0)]
+    line_gain_per_m: Annotated[float, Field(ge=0)]
     max_roll_offset_deg: Annotated[float, Field(ge=0, le=90)]
     max_yaw_offset_deg: Annotated[float, Field(ge=0, le=90)]
     record_hz: Annotated[float, Field(gt=0)]
@@ -123,11 +124,11 @@ def simulate(config: SwimConfig,
     lungs = body.lungs or (body.root.name, body.root.density_kg_m3, body.root.density_kg_m3)
     breathing = load_breathing(config.breathing or style.breathing, style.n_poses,
                                style.pose_duration_s, lungs[1], lungs[2])
-    gains = FeedbackGains(settings.roll_gain, settings.yaw_gain,
+    gains = FeedbackGains(settings.roll_gain, settings.yaw_gain, settings.line_gain_per_m,
                           math.radians(settings.max_roll_offset_deg),
                           math.radians(settings.max_yaw_offset_deg))
     world.place((start[0], start[1], 0.0), _start_quat(style.orientation))
-    controller = Controller(world, style, breathing, tuple(target), gains)
+    controller = Controller(world, style, breathing, tuple(target), gains, tuple(start))
 
     if config.seconds is not None:
         t_end = config.seconds

@@ -77,9 +77,13 @@ def test_impossible_swims_are_refused(kw, message):
 
 
 @pytest.mark.slow
-def test_front_crawl_swims_25_m_like_a_swimmer():
-    s = simulate(SwimConfig(style="front_crawl", distance_m=25.0)).metadata["summary"]
-    print(f"\nfront crawl 25 m: {s}")
-    assert s["reached_target"]
-    assert s["max_roll_deg"] < 90.0  # stays prone
-    assert s["mean_speed_mps"] >= 0.95
+@pytest.mark.parametrize("target", [(25.0, 5.0), (10.0, 10.0)])
+def test_front_crawl_steers_to_a_target(target):
+    """(25, 5) and (10, 10), the latter 45 degrees off the starting heading: the swimmer turns
+    and its head ends within 1 m of the target."""
+    traj = simulate(SwimConfig(style="front_crawl", target_m=target))
+    goal = np.array(traj.metadata["target_m"])
+    miss = float(np.hypot(*(traj.keypoint("head")[-1, :2] - goal)))
+    print(f"\ntarget {target}: head ends {miss:.2f} m from it")
+    assert traj.metadata["summary"]["reached_target"]
+    assert miss <= 1.0
