@@ -19,7 +19,7 @@ max_roll_offset_deg: 30
 # Steering (yawErr): the swimmer follows the line from the start to the target. Its goal
 # heading is the line's, turned back toward the line by atan(line_gain_per_m * the head's
 # distance from it); the angle from the pelvis' heading to that goal bends the waist sideways by
-# yaw_gain * yaw error, away from the goal (see sim/control.py), capped. Larger caps turn faster
+# -yaw_gain * yaw error (joint angle; the sign is measured, see sim/control.py), capped. Larger caps turn faster
 # and roll the swimmer over (measured: 15 degrees flips the front crawl in a 45-degree turn).
 yaw_gain: 3.0
 line_gain_per_m: 1.5

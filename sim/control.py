@@ -93,13 +93,13 @@ class Controller:
             off = self.gains.roll_gain * self.roll_error * sign
             ctrl[self._act[self._roll_dof]] += max(-cap, min(cap, off))
         if self._yaw_dof:
-            # The trunk bends AWAY from the target: the pelvis, whose heading is measured,
-            # answers a bend of the trunk first by turning the other way (reaction through the
-            # waist), and that is what swings the body toward the target (measured: bending
-            # toward it made the front crawl drift 11 m sideways in 25 m; away, 0.1 m).
+            # Measured, not derived: a positive waist_lateral angle turns the pelvis' heading
+            # clockwise seen from above, prone and supine alike (held +10 degrees: front crawl
+            # -1.6 deg/s, backstroke -3.1 deg/s), while the heading vector the thesis used would
+            # swing with the bend itself. So a heading error to the left (positive) asks for a
+            # negative angle, in joint terms, whatever the orientation.
             cap = self.gains.max_yaw_offset_rad
-            sign = math.copysign(1.0, d.xaxis[self._ids[self._yaw_dof]][2])
-            off = -self.gains.yaw_gain * self.yaw_error * sign
+            off = -self.gains.yaw_gain * self.yaw_error
             ctrl[self._act[self._yaw_dof]] += max(-cap, min(cap, off))
         if self._lungs:
             self.density = self.breathing.density(t)
