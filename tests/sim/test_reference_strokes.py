@@ -8,7 +8,7 @@ import pytest
 from sim import SwimConfig, simulate
 
 # style: (minimum mean speed in m/s; elite swimmers reach about 2.0, 1.9, 1.9 and 1.7)
-THRESHOLDS = {"front_crawl": 1.0, "backstroke": 0.9}
+THRESHOLDS = {"front_crawl": 1.0, "backstroke": 0.9, "breaststroke": 0.7}
 
 
 @pytest.fixture(scope="module")
