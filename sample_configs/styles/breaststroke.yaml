@@ -1,4 +1,4 @@
-# Breaststroke (prone, symmetric). Tuned 2026-12-12 against the 25 m swim (surface drag law,
+# Breaststroke (prone, symmetric), tuned against the 25 m swim (surface drag law,
 # default water and body): mean 0.74 m/s, reached, roll <= 2 deg. Six key-poses of 0.25 s.
 #
 # Sources for the poses and their order:
@@ -29,7 +29,7 @@
 #   +0.4) in the static pose); abduction 40 keeps the feet from crossing (no self-contact).
 # - kick: hips and knees extend, legs close (abduction 20 -> 0), feet dorsiflexed (-20) during
 #   the drive; then plantarflexed (75) and streamlined in the following poses.
-# Note (measured, see report): in this model the kick is net drag at these speeds; the same
+# Note (measured, see docs/swimming.md): in this model the kick is net drag at these speeds; the same
 # arm stroke without any kick swims 0.86 m/s.
 orientation: prone
 cycle_duration_s: 1.5
