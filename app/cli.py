@@ -11,11 +11,11 @@ from typing import Annotated
 
 import typer
 
-from sim import configio
+from common import configio
+from common.files import atomic_write_text
 from sim.body import build_body
 from sim.config import SwimmerConfig, WaterConfig
 from sim.errors import StrokelabError
-from sim.files import atomic_write_text
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="strokelab: a physics-based reference swimmer and motion analysis for "

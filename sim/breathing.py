@@ -16,9 +16,9 @@ from typing import Annotated
 
 from pydantic import Field
 
-from sim import configio
+from common import configio
+from common.configio import Invalid
 from sim.config import _Strict, sample_configs_dir
-from sim.configio import Invalid
 from sim.errors import ConfigError
 
 OFF = "off"

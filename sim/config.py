@@ -13,8 +13,8 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, StrictInt, field_validator
 
-from sim import configio
-from sim.configio import Invalid
+from common import configio
+from common.configio import Invalid
 
 Positive = Annotated[float, Field(gt=0)]
 Vec3 = tuple[float, float, float]

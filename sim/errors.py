@@ -2,13 +2,9 @@
 
 from __future__ import annotations
 
+from common.errors import ConfigError, StrokelabError
 
-class StrokelabError(Exception):
-    """Base of every error meant for the user: the message says what is wrong and how to fix it."""
-
-
-class ConfigError(StrokelabError, ValueError):
-    """A config file or option is invalid; the message names the file, line and field."""
+__all__ = ["ConfigError", "SimulationDiverged", "StrokelabError"]
 
 
 class SimulationDiverged(StrokelabError, RuntimeError):

@@ -10,9 +10,9 @@ import math
 from collections.abc import Mapping
 from pathlib import Path
 
+from common.configio import Invalid, Source, read_yaml, validate
 from sim.body import SIDES, Body
 from sim.config import PosesConfig, sample_configs_dir
-from sim.configio import Invalid, Source, read_yaml, validate
 from sim.errors import ConfigError
 
 

@@ -16,10 +16,10 @@ from typing import Annotated, Literal
 
 from pydantic import Field
 
-from sim import configio
+from common import configio
+from common.configio import Invalid
 from sim.body import Body
 from sim.config import _Strict, sample_configs_dir
-from sim.configio import Invalid
 from sim.errors import ConfigError
 from sim.pose import resolve_targets
 

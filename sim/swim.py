@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from sim import configio
+from common import configio
 from sim.body import build_body
 from sim.breathing import load_breathing
 from sim.config import (

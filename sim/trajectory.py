@@ -16,8 +16,8 @@ from typing import Any
 
 import numpy as np
 
+from common.files import atomic_path
 from sim.errors import StrokelabError
-from sim.files import atomic_path
 
 FORMAT = "strokelab.trajectory/1"
 _ARRAYS = ("t", "box_pos", "box_quat", "box_half_size", "keypoints", "joint_angles",

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from sim import configio
+from common import configio
 from sim.body import build_body
 from sim.config import SwimmerConfig, WaterConfig
 from sim.errors import ConfigError

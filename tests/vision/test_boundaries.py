@@ -1,4 +1,5 @@
-"""The architecture's one hard rule: sim and vision never import each other (nor vision MuJoCo)."""
+"""The architecture's hard rule: sim and vision never import each other (nor vision MuJoCo);
+common, which both use, imports neither."""
 
 from __future__ import annotations
 
@@ -24,6 +25,7 @@ def _imports(package: str) -> set[str]:
 @pytest.mark.parametrize(("package", "forbidden"), [
     ("sim", {"vision", "app"}),
     ("vision", {"sim", "app", "mujoco"}),
+    ("common", {"sim", "vision", "app", "mujoco", "cv2"}),
 ])
 def test_package_boundaries(package, forbidden):
     assert not _imports(package) & forbidden
