@@ -141,7 +141,7 @@ def simulate(config: SwimConfig,
     head = d.body("head")
     reached = False
     closest = math.inf
-    growing = 0  # samples since the distance to the target last shrank
+    growing = 0  # steps since the distance to the target last shrank
     wall = time.perf_counter()
     for step in range(n_steps):
         controller.update()
