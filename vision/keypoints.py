@@ -1,0 +1,151 @@
+"""The skeleton vocabulary and the keypoint layouts of pose models, both read from data.
+
+``SKELETON`` is the tuple of the 18 strokelab keypoint names of ``sample_configs/skeleton.yaml``
+(DESIGN.md), in that order. A :class:`Layout` (``sample_configs/layouts/<name>.yaml``) lists a
+model's keypoints in its output order and maps each skeleton name onto them:
+
+- ``l_wrist: left_wrist``: direct, the model's point as it is;
+- ``head: [nose, left_eye, ...]``: averaged, the plain mean of the listed points (a neck is the
+  midpoint of the shoulders whatever their confidence); its score is the mean of their scores;
+- ``l_toe: null``: absent, position NaN and score 0.
+"""
+
+from __future__ import annotations
+
+import os
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from common import configio
+from common.configio import Invalid
+from vision.errors import VisionError
+
+
+def configs_dir() -> Path:
+    """The folder of shipped configs: ``$STROKELAB_CONFIGS`` or the repository's sample_configs/."""
+    env = os.environ.get("STROKELAB_CONFIGS")
+    return Path(env) if env else Path(__file__).resolve().parents[1] / "sample_configs"
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class _SkeletonFile(_Strict):
+    keypoints: list[str] = Field(min_length=1)
+
+    def check(self) -> None:
+        seen: set[str] = set()
+        for i, name in enumerate(self.keypoints):
+            if name in seen:
+                raise Invalid(("keypoints", i), f"{name!r} is listed twice")
+            seen.add(name)
+
+
+def _load_skeleton() -> tuple[str, ...]:
+    return tuple(configio.load(_SkeletonFile, configs_dir() / "skeleton.yaml").keypoints)
+
+
+SKELETON: tuple[str, ...] = _load_skeleton()
+
+
+class Layout(_Strict):
+    """A model's keypoints in output order (``keypoints [K]``), ``auxiliary`` trailing points the
+    model emits that are not keypoints (dropped), and the map onto :data:`SKELETON`."""
+
+    name: str
+    keypoints: list[str] = Field(min_length=1)
+    auxiliary: int = Field(ge=0)
+    skeleton: dict[str, str | list[str] | None]
+
+    def check(self) -> None:
+        if len(set(self.keypoints)) != len(self.keypoints):
+            dup = next(k for k in self.keypoints if self.keypoints.count(k) > 1)
+            raise Invalid(("keypoints", self.keypoints.index(dup)), f"{dup!r} is listed twice")
+        for name, src in self.skeleton.items():
+            if name not in SKELETON:
+                raise Invalid(("skeleton", name), f"{name!r} is not a skeleton name; the names "
+                              f"are {', '.join(SKELETON)}")
+            parts = [src] if isinstance(src, str) else (src or [])
+            if isinstance(src, list) and not src:
+                raise Invalid(("skeleton", name), "an empty list; write null for an absent point")
+            for p in parts:
+                if p not in self.keypoints:
+                    raise Invalid(("skeleton", name), f"{p!r} is not one of this layout's "
+                                  "keypoints")
+        missing = [n for n in SKELETON if n not in self.skeleton]
+        if missing:
+            raise Invalid(("skeleton",), f"no entry for {', '.join(missing)} (write null for a "
+                          "point the model does not have)")
+
+    @property
+    def size(self) -> int:
+        """K, the number of named keypoints."""
+        return len(self.keypoints)
+
+    def to_skeleton(self, keypoints: np.ndarray, scores: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray]:
+        """Model keypoints ``[K(+auxiliary),2]`` px and scores ``[K(+auxiliary)]`` ->
+        skeleton keypoints ``[18,2]`` px (NaN where absent) and scores ``[18]`` (0 where absent).
+        """
+        keypoints = np.asarray(keypoints, dtype=float)
+        scores = np.asarray(scores, dtype=float)
+        if keypoints.shape[0] not in (self.size, self.size + self.auxiliary):
+            raise VisionError(f"layout {self.name!r} has {self.size} keypoints"
+                              f"{f' (+{self.auxiliary} auxiliary)' if self.auxiliary else ''}, "
+                              f"the model gives {keypoints.shape[0]}; name the right layout in "
+                              "the model card")
+        out = np.full((len(SKELETON), 2), np.nan)
+        out_scores = np.zeros(len(SKELETON))
+        for j, idx in enumerate(_indices(self)):
+            if idx is None:
+                continue
+            out[j] = keypoints[idx].mean(axis=0)
+            out_scores[j] = scores[idx].mean()
+        return out, out_scores
+
+
+@cache
+def _indices_cached(name: str, keypoints: tuple[str, ...], skeleton: tuple) -> tuple:
+    pos = {k: i for i, k in enumerate(keypoints)}
+    src = dict(skeleton)
+    out = []
+    for n in SKELETON:
+        s = src[n]
+        out.append(None if s is None else np.array([pos[p] for p in ([s] if isinstance(s, str)
+                                                                       else s)]))
+    return tuple(out)
+
+
+def _indices(layout: Layout) -> tuple:
+    sk = tuple((k, v if not isinstance(v, list) else tuple(v)) for k, v in layout.skeleton.items())
+    return _indices_cached(layout.name, tuple(layout.keypoints), sk)
+
+
+def layouts_dir() -> Path:
+    return configs_dir() / "layouts"
+
+
+def load_layout(name_or_path: str | Path) -> Layout:
+    """A layout by name (``coco17`` -> ``sample_configs/layouts/coco17.yaml``) or by file path."""
+    p = Path(name_or_path)
+    if p.suffix not in (".yaml", ".yml"):
+        p = layouts_dir() / f"{name_or_path}.yaml"
+        if not p.exists():
+            known = sorted(f.stem for f in layouts_dir().glob("*.yaml"))
+            raise VisionError(f"no keypoint layout {str(name_or_path)!r}; the layouts are "
+                              f"{', '.join(known)} (sample_configs/layouts/), or give a file path")
+    return configio.load(Layout, p)
+
+
+def layout_for_count(k: int) -> Layout | None:
+    """The shipped layout whose model emits ``k`` points (K or K + auxiliary), if exactly one."""
+    found = []
+    for f in sorted(layouts_dir().glob("*.yaml")):
+        lay = load_layout(f)
+        if k in (lay.size, lay.size + lay.auxiliary):
+            found.append(lay)
+    return found[0] if len(found) == 1 else None

@@ -1,0 +1,11 @@
+"""Pose models: a user's ONNX model (heatmap, SimCC, YOLO-pose, MoveNet, BlazePose) run with
+onnxruntime behind one interface, keypoints in the strokelab skeleton order.
+
+    model = load_model("rtmpose-m.onnx")          # card: rtmpose-m.yaml beside it, if any
+    people = model(frame_bgr, box=(x0, y0, x1, y1))
+    people[0].keypoints  # [18,2] px in the frame, NaN where the model has no such point
+"""
+
+from vision.pose.model import PersonPose, PoseModel, load_model
+
+__all__ = ["PersonPose", "PoseModel", "load_model"]

@@ -1,0 +1,147 @@
+"""What every pose-model adapter shares: resolving the input spec (card, else detected, else the
+format's preset) and turning an image into the input tensor.
+
+An adapter is preprocess -> (onnxruntime) -> decode:
+
+- ``preprocess(image_bgr [H,W,3] uint8, box) -> (feeds {name: tensor}, A [2,3])``, ``A`` the
+  affine from original px to input px (:mod:`vision.pose.crop`);
+- ``decode(outputs [list of arrays, in output_names order], A) -> list[RawPose]``, keypoints in
+  ORIGINAL px in the model's own layout order.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from vision.pose.card import DecodeSpec, InputSpec, ModelCard, TensorInfo
+from vision.pose.crop import Box, box_to_input, frame_box, warp
+
+ONNX_DTYPES = {"tensor(float)": "float32", "tensor(float16)": "float16",
+               "tensor(double)": "float64", "tensor(int32)": "int32", "tensor(int64)": "int64",
+               "tensor(uint8)": "uint8", "tensor(int8)": "int8"}
+IMAGE_DTYPES = ("float32", "float16", "float64", "int32", "int64", "uint8")
+
+
+class Mismatch(Exception):
+    """The model does not fit this adapter; the message says why (used in the user's error)."""
+
+
+@dataclass(frozen=True)
+class RawPose:
+    """One person in the model's layout: ``keypoints [K,2]`` original px, ``scores [K]`` 0..1,
+    ``box`` (x0, y0, x1, y1) original px, ``score`` 0..1."""
+
+    keypoints: np.ndarray
+    scores: np.ndarray
+    box: tuple[float, float, float, float]
+    score: float
+
+
+def image_input(inputs: list[TensorInfo], name: str | None) -> TensorInfo:
+    """The image input: the one called ``name``, or the only input."""
+    if name is not None:
+        for t in inputs:
+            if t.name == name:
+                return t
+        raise Mismatch(f"it has no input called {name!r}")
+    if len(inputs) != 1:
+        raise Mismatch(f"it has {len(inputs)} inputs and an image model has one")
+    return inputs[0]
+
+
+def input_layout(t: TensorInfo, card_layout: str | None) -> str:
+    """``nchw`` or ``nhwc`` from a rank-4 input with 3 channels (or the card's word)."""
+    if len(t.shape) != 4:
+        raise Mismatch(f"its input {t.name} has rank {len(t.shape)}, not 4 (an image batch)")
+    if card_layout is not None:
+        return card_layout
+    if t.dim(1) == 3 and t.dim(3) != 3:
+        return "nchw"
+    if t.dim(3) == 3 and t.dim(1) != 3:
+        return "nhwc"
+    raise Mismatch(f"its input {t.name} has no single axis of 3 colour channels "
+                   "(say input.layout: nchw or nhwc in the card)")
+
+
+def sigmoid(x: np.ndarray) -> np.ndarray:
+    return 1.0 / (1.0 + np.exp(-np.asarray(x, dtype=float)))
+
+
+class Adapter:
+    """Base of the format adapters. Subclasses set ``format``, ``summary`` (what they accept,
+    for the no-fit error), ``top_down`` and ``PRESET`` (the format's published preprocessing
+    and decoding parameters), and implement ``matches``, ``_setup`` and ``decode``."""
+
+    format: ClassVar[str]
+    summary: ClassVar[str]
+    top_down: ClassVar[bool] = True
+    PRESET: ClassVar[dict]
+
+    def __init__(self, inputs: list[TensorInfo], outputs: list[TensorInfo], card: ModelCard):
+        self.inputs, self.outputs, self.card = inputs, outputs, card
+        t = image_input(inputs, card.input.name)
+        layout = input_layout(t, card.input.layout)
+        if t.dtype not in IMAGE_DTYPES:
+            raise Mismatch(f"its input {t.name} is {t.dtype}, not a number type")
+        h_ax, w_ax = (2, 3) if layout == "nchw" else (1, 2)
+        size = card.input.size or (t.dim(w_ax), t.dim(h_ax))
+        if None in size:
+            raise Mismatch(f"its input {t.name} has a dynamic height or width (give input.size "
+                           "[w, h] in the card)")
+        ci, p = card.input, self.PRESET
+        self.input = InputSpec(
+            name=t.name, size=(int(size[0]), int(size[1])), layout=layout, dtype=t.dtype,
+            color=ci.color or p["color"], mean=tuple(ci.mean or p["mean"]),
+            std=tuple(ci.std or p["std"]), resize=ci.resize or p["resize"],
+            padding=ci.padding if ci.padding is not None else p["padding"],
+            pad_value=ci.pad_value if ci.pad_value is not None else p["pad_value"])
+        cd = card.decode
+        self.decode_spec = DecodeSpec(
+            refine=cd.refine or p.get("refine", "none"),
+            split_ratio=cd.split_ratio,
+            score_threshold=(cd.score_threshold if cd.score_threshold is not None
+                             else p.get("score_threshold", 0.0)),
+            nms_iou=cd.nms_iou if cd.nms_iou is not None else p.get("nms_iou", 0.45),
+            max_people=cd.max_people or p.get("max_people", 1))
+        self.output_names: list[str] = []
+        self.num_keypoints = 0
+        self._setup()
+
+    @classmethod
+    def matches(cls, inputs: list[TensorInfo], outputs: list[TensorInfo]) -> bool:
+        raise NotImplementedError
+
+    def _setup(self) -> None:
+        """Pick ``output_names`` and ``num_keypoints`` from the outputs; raise Mismatch."""
+        raise NotImplementedError
+
+    def decode(self, outputs: list[np.ndarray], A: np.ndarray) -> list[RawPose]:
+        raise NotImplementedError
+
+    def preprocess(self, image_bgr: np.ndarray, box: Box | None
+                   ) -> tuple[dict[str, np.ndarray], np.ndarray]:
+        """``image_bgr [H,W,3]`` uint8 -> feeds ``{name: [1,3,h,w] or [1,h,w,3]}`` and the affine
+        ``A [2,3]`` original px -> input px. Top-down adapters look at ``box`` enlarged by
+        ``padding``; with no box (or a whole-image adapter) at the whole frame, unpadded."""
+        spec = self.input
+        H, W = image_bgr.shape[:2]
+        if box is None or not self.top_down:
+            A = box_to_input(frame_box(W, H), spec.size, spec.resize, 1.0)
+        else:
+            A = box_to_input(box, spec.size, spec.resize, spec.padding)
+        view = warp(image_bgr, A, spec.size, spec.pad_value)
+        if spec.color == "rgb":
+            view = view[:, :, ::-1]
+        x = view.astype(np.float32)
+        x -= np.float32(spec.mean)
+        x *= np.float32(1.0) / np.float32(spec.std)
+        if spec.dtype.startswith(("int", "uint")):
+            x = np.rint(x)
+            if spec.dtype == "uint8":
+                x = np.clip(x, 0, 255)
+        x = x.astype(spec.dtype)
+        x = x.transpose(2, 0, 1)[None] if spec.layout == "nchw" else x[None]
+        return {spec.name: np.ascontiguousarray(x)}, A
