@@ -23,6 +23,12 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_
 log = logging.getLogger("strokelab")
 
 
+def _register_subcommands() -> None:
+    from app.cli_calibrate import calibrate_app
+
+    app.add_typer(calibrate_app, name="calibrate")
+
+
 class Fluid(StrEnum):
     surface = "surface"
     thesis = "thesis"
@@ -176,6 +182,9 @@ def simulate(
         f"{s['stroke_rate_cpm']:.1f} cycles/min, {s['stroke_length_m']:.2f} m/cycle, "
         f"max roll {s['max_roll_deg']:.0f} deg, {s['realtime_factor']:.0f}x real time"
         + (f"; wrote {out}" if out else ""))
+
+
+_register_subcommands()
 
 
 def main(argv: list[str] | None = None) -> int:

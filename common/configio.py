@@ -22,6 +22,12 @@ Loc = tuple[str | int, ...]
 M = TypeVar("M", bound=pydantic.BaseModel)
 
 
+class Strict(pydantic.BaseModel):
+    """Base of config schemas: unknown fields are errors, values are immutable and finite."""
+
+    model_config = pydantic.ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
 class Invalid(ValueError):
     """A value that fails a check, at ``loc`` (keys and indices from the file's root)."""
 

@@ -17,14 +17,14 @@ from typing import Annotated
 from pydantic import Field
 
 from common import configio
-from common.configio import Invalid
-from sim.config import _Strict, sample_configs_dir
+from common.configio import Invalid, Strict
+from sim.config import sample_configs_dir
 from sim.errors import ConfigError
 
 OFF = "off"
 
 
-class PatternConfig(_Strict):
+class PatternConfig(Strict):
     inhales_per_pattern: Annotated[int, Field(ge=1)]
     strokes_per_pattern: Annotated[int, Field(ge=1)]
     inhale_offset_states: Annotated[float, Field(ge=0)]
@@ -38,7 +38,7 @@ class PatternConfig(_Strict):
                           "offset)")
 
 
-class BreathingConfig(_Strict):
+class BreathingConfig(Strict):
     patterns: dict[str, PatternConfig]
 
     def check(self) -> None:

@@ -7,14 +7,14 @@ rest of :mod:`sim` works in SI units and radians.
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, StrictInt, field_validator
+from pydantic import Field, StrictInt, field_validator
 
 from common import configio
-from common.configio import Invalid
+from common.configio import Invalid, Strict
+from common.paths import sample_configs_dir
 
 Positive = Annotated[float, Field(gt=0)]
 Vec3 = tuple[float, float, float]
@@ -25,14 +25,7 @@ FluidModel = Literal["surface", "thesis"]
 VOXELS_MIN, VOXELS_MAX = 1, 32
 
 
-def sample_configs_dir() -> Path:
-    """The folder of shipped configs: ``$STROKELAB_CONFIGS`` or the repository's sample_configs/."""
-    env = os.environ.get("STROKELAB_CONFIGS")
-    return Path(env) if env else Path(__file__).resolve().parents[1] / "sample_configs"
 
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 # --------------------------------------------------------------------------------------------
@@ -40,7 +33,7 @@ class _Strict(BaseModel):
 # --------------------------------------------------------------------------------------------
 
 
-class SegmentConfig(_Strict):
+class SegmentConfig(Strict):
     """One rigid box segment, in the standing pose (x anterior, y left, z up, metres)."""
 
     parent: str | None = None
@@ -54,13 +47,13 @@ class SegmentConfig(_Strict):
     drag_coefficient: Annotated[float, Field(ge=0)]
 
 
-class KeypointConfig(_Strict):
+class KeypointConfig(Strict):
     segment: str
     pos_m: Vec3
     bilateral: bool = False
 
 
-class JointConfig(_Strict):
+class JointConfig(Strict):
     torque_limit_nm: Positive
     armature_kg_m2: Annotated[float, Field(ge=0)]
     dofs: dict[str, Vec3] = Field(min_length=1)
@@ -74,17 +67,17 @@ class JointConfig(_Strict):
         return dofs
 
 
-class LungsConfig(_Strict):
+class LungsConfig(Strict):
     segment: str
     exhaled_density_kg_m3: Positive
 
 
-class ControlConfig(_Strict):
+class ControlConfig(Strict):
     kp_nm_per_rad_per_kg: Positive
     kv_nms_per_rad_per_kg: Annotated[float, Field(ge=0)]
 
 
-class SwimmerConfig(_Strict):
+class SwimmerConfig(Strict):
     """``sample_configs/swimmer.yaml``: segments, joints, joint sets, keypoints, gains."""
 
     height_m: Positive
@@ -186,22 +179,22 @@ def _unknown(kind: str, name: object, known: object) -> str:
 # --------------------------------------------------------------------------------------------
 
 
-class PoolConfig(_Strict):
+class PoolConfig(Strict):
     length_m: Positive
     width_m: Positive
     depth_m: Positive
 
 
-class ThesisDragConfig(_Strict):
+class ThesisDragConfig(Strict):
     drag_coefficient: Annotated[float, Field(ge=0)]
 
 
-class SurfaceDragConfig(_Strict):
+class SurfaceDragConfig(Strict):
     skin_friction_coefficient: Annotated[float, Field(ge=0)]
     cover_tolerance_m: Annotated[float, Field(ge=0)]
 
 
-class WaterConfig(_Strict):
+class WaterConfig(Strict):
     """``sample_configs/water.yaml``: water, pool, drag model, resolution, time step."""
 
     water_density_kg_m3: Positive
@@ -223,7 +216,7 @@ class WaterConfig(_Strict):
 # --------------------------------------------------------------------------------------------
 
 
-class PosesConfig(_Strict):
+class PosesConfig(Strict):
     """``sample_configs/poses.yaml``: named poses, joint targets in degrees by joint name."""
 
     poses: dict[str, dict[str, float]]

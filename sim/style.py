@@ -17,21 +17,21 @@ from typing import Annotated, Literal
 from pydantic import Field
 
 from common import configio
-from common.configio import Invalid
+from common.configio import Invalid, Strict
 from sim.body import Body
-from sim.config import _Strict, sample_configs_dir
+from sim.config import sample_configs_dir
 from sim.errors import ConfigError
 from sim.pose import resolve_targets
 
 Orientation = Literal["prone", "supine"]
 
 
-class KeyPoseConfig(_Strict):
+class KeyPoseConfig(Strict):
     phase: str = Field(min_length=1)
     targets: dict[str, float]
 
 
-class StyleConfig(_Strict):
+class StyleConfig(Strict):
     """One style file."""
 
     orientation: Orientation

@@ -18,13 +18,13 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from common import configio
+from common.configio import Strict
 from sim.body import build_body
 from sim.breathing import load_breathing
 from sim.config import (
     FluidModel,
     SwimmerConfig,
     WaterConfig,
-    _Strict,
     sample_configs_dir,
 )
 from sim.control import Controller, FeedbackGains
@@ -40,7 +40,7 @@ log = logging.getLogger(__name__)
 _NEAR_M = 3.0  # within this distance of the target, moving away again ends the swim
 
 
-class SwimSettings(_Strict):
+class SwimSettings(Strict):
     """``sample_configs/swim.yaml``."""
 
     start_m: tuple[float, float]

@@ -12,29 +12,23 @@ model's keypoints in its output order and maps each skeleton name onto them:
 
 from __future__ import annotations
 
-import os
 from functools import cache
 from pathlib import Path
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
 from common import configio
-from common.configio import Invalid
+from common.configio import Invalid, Strict
+from common.paths import sample_configs_dir
 from vision.errors import VisionError
 
-
-def configs_dir() -> Path:
-    """The folder of shipped configs: ``$STROKELAB_CONFIGS`` or the repository's sample_configs/."""
-    env = os.environ.get("STROKELAB_CONFIGS")
-    return Path(env) if env else Path(__file__).resolve().parents[1] / "sample_configs"
+configs_dir = sample_configs_dir  # the shipped configs' folder (common.paths)
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
 
 
-class _SkeletonFile(_Strict):
+class _SkeletonFile(Strict):
     keypoints: list[str] = Field(min_length=1)
 
     def check(self) -> None:
@@ -52,7 +46,7 @@ def _load_skeleton() -> tuple[str, ...]:
 SKELETON: tuple[str, ...] = _load_skeleton()
 
 
-class Layout(_Strict):
+class Layout(Strict):
     """A model's keypoints in output order (``keypoints [K]``), ``auxiliary`` trailing points the
     model emits that are not keypoints (dropped), and the map onto :data:`SKELETON`."""
 

@@ -29,9 +29,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
 from common import configio
+from common.configio import Strict
 from vision.pose.crop import Resize
 
 Format = Literal["heatmap", "simcc", "yolo_pose", "movenet", "blazepose"]
@@ -41,11 +42,9 @@ Positive = Annotated[float, Field(gt=0)]
 Fraction = Annotated[float, Field(ge=0, le=1)]
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
-class CardInput(_Strict):
+class CardInput(Strict):
     name: str | None = None
     size: tuple[PosInt, PosInt] | None = None
     layout: Literal["nchw", "nhwc"] | None = None
@@ -57,7 +56,7 @@ class CardInput(_Strict):
     pad_value: Annotated[float, Field(ge=0, le=255)] | None = None
 
 
-class CardDecode(_Strict):
+class CardDecode(Strict):
     refine: Refine | None = None
     split_ratio: Positive | None = None
     score_threshold: Fraction | None = None
@@ -65,7 +64,7 @@ class CardDecode(_Strict):
     max_people: PosInt | None = None
 
 
-class ModelCard(_Strict):
+class ModelCard(Strict):
     format: Format | None = None
     layout: str | None = None
     input: CardInput = CardInput()

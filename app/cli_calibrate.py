@@ -1,0 +1,114 @@
+"""``strokelab calibrate``: camera intrinsics from a board, camera pose from pool landmarks."""
+
+from __future__ import annotations
+
+import json
+from enum import StrEnum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from common.errors import StrokelabError
+
+calibrate_app = typer.Typer(add_completion=False, no_args_is_help=True,
+                            pretty_exceptions_enable=False,
+                            help="Calibrate cameras: intrinsics from a board, the pose in the "
+                                 "pool from landmarks.")
+
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object.")]
+
+
+class MediumOpt(StrEnum):
+    air = "air"
+    water = "water"
+
+
+def _check_out(out: Path) -> None:
+    if out.is_dir():
+        raise StrokelabError(f"--out {out}: is a folder; give a file name like cam.toml")
+    if not out.parent.exists():
+        raise StrokelabError(f"--out {out}: no such folder {out.parent}")
+
+
+def _save(out: Path, cams: list) -> None:
+    from vision.camera import save_cameras
+
+    try:
+        save_cameras(out, cams)
+    except OSError as e:
+        raise StrokelabError(f"cannot write {out}: {e.strerror or e}") from None
+
+
+@calibrate_app.command()
+def intrinsics(
+    source: Annotated[Path, typer.Argument(help="A video file or a folder of images of the "
+                                                "board.")],
+    board: Annotated[Path, typer.Option("--board", help="Board YAML (sample_configs/boards/).")],
+    out: Annotated[Path, typer.Option("--out", help="Camera file to write (calibration.toml).")],
+    fisheye: Annotated[bool, typer.Option("--fisheye", help="Fit the fisheye lens model.")]
+    = False,
+    name: Annotated[str | None, typer.Option(
+        "--name", help="Camera name [default: the source's file name].")] = None,
+    medium: Annotated[MediumOpt | None, typer.Option(
+        "--medium", help="Where the lens sits; calibrate underwater cameras in water "
+                         "[default: water].")] = None,
+    as_json: JsonOpt = False,
+) -> None:
+    """Intrinsics (focal lengths, principal point, distortion) from views of a board."""
+    from vision.calibration import calibrate_intrinsics, load_board
+
+    _check_out(out)
+    b = load_board(board)
+    r = calibrate_intrinsics(source, b, fisheye=fisheye, name=name,
+                             medium=medium.value if medium else None)
+    _save(out, [r.camera])
+    s = r.summary()
+    if as_json:
+        typer.echo(json.dumps(s))
+        return
+    typer.echo(f"{r.camera.name}: RMS {s['rms_px']:.3f} px over {s['views_used']} views "
+               f"({s['views_rejected']} rejected; board in {r.frames_with_board} of "
+               f"{r.frames_examined} frames examined), corners cover {r.coverage:.0%} of the "
+               "image")
+    typer.echo(f"  fx {s['fx']:.2f}  fy {s['fy']:.2f}  cx {s['cx']:.2f}  cy {s['cy']:.2f}  "
+               f"dist [{', '.join(f'{d:+.5f}' for d in s['dist'])}]")
+    for label, e in r.per_view_rms_px.items():
+        typer.echo(f"  {label}: {e:.3f} px")
+    for label, e in r.rejected_rms_px.items():
+        typer.echo(f"  {label}: {e:.3f} px (rejected)")
+    for note in r.notes:
+        typer.echo(f"  warning: {note}")
+    typer.echo(f"wrote {out}")
+
+
+@calibrate_app.command()
+def pool(
+    camera: Annotated[Path, typer.Option("--camera", help="Camera file with the intrinsics.")],
+    points: Annotated[Path, typer.Option("--points", help="Landmarks YAML: pool landmarks "
+                                                          "and their pixels.")],
+    out: Annotated[Path, typer.Option("--out", help="Camera file to write (may be --camera).")],
+    name: Annotated[str | None, typer.Option(
+        "--name", help="Which camera of the file [default: its only one].")] = None,
+    as_json: JsonOpt = False,
+) -> None:
+    """The camera's pose in the pool frame from at least 4 landmarks seen in its image."""
+    from vision.calibration import calibrate_pool, load_landmarks
+    from vision.camera import load_camera, load_cameras
+
+    _check_out(out)
+    cam = load_camera(camera, name)
+    r = calibrate_pool(cam, load_landmarks(points))
+    cams = [r.camera if c.name == cam.name else c for c in load_cameras(camera)]
+    _save(out, cams)
+    s = r.summary()
+    if as_json:
+        typer.echo(json.dumps(s))
+        return
+    x, y, z = s["camera_position_m"]
+    typer.echo(f"{cam.name}: RMS {s['rms_px']:.2f} px over "
+               f"{len(r.errors_px) - len(r.outliers)} landmarks; camera at x {x:.3f} m, "
+               f"y {y:+.3f} m, z {z:+.3f} m" + (" (refracted fit)" if r.refracted else ""))
+    for n, e in r.errors_px.items():
+        typer.echo(f"  {n}: {e:.2f} px" + (" (left out)" if n in r.outliers else ""))
+    typer.echo(f"wrote {out}")

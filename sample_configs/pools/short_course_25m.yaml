@@ -1,0 +1,203 @@
+# A 25 m short-course competition pool, in the pool frame (DESIGN.md): x along the lanes
+# from the start wall (x = 0) to the turn wall (x = 25); y across, y = 0 on the centre line,
+# +y on the left when facing the turn wall from the start; z up, water surface z = 0. Metres.
+#
+# Geometry after World Aquatics (FINA) Facilities Rules FR 2: 10 lanes of 2.5 m. On the
+# bottom, a dark line along the middle of each lane, 21 m long, ends 2 m from each
+# end wall in a cross line 1.0 m long (the T). On each end wall, a target line in the middle of
+# each lane has a 0.5 m cross line whose centre is 0.3 m below the surface. Lane ropes' floats
+# are distinctly coloured 15 m from each end wall. Lanes are numbered 0-9 from the
+# right (y < 0) when facing the turn wall from the start. Check your own pool (depth, lane
+# count and markings vary); a landmarks file may give any point by its pool coordinates.
+name: short_course_25m
+length_m: 25.0
+width_m: 25.0
+depth_m: 2.0          # water depth at the lane lines (FR 2: at least 2.0 m for competitions)
+lanes: 10
+lane_width_m: 2.5
+
+# Pool extrinsics by PnP: a landmark whose reprojection is off by more than ransac_threshold_px
+# after RANSAC is an outlier (a mis-clicked or mis-named point) and is left out and reported.
+pnp:
+  ransac_threshold_px: 8.0
+  ransac_iterations: 1000
+  ransac_confidence: 0.999
+  warn_rms_px: 3.0          # warn when the fit's RMS error exceeds this
+
+landmarks:
+  # Wall corners at the water line and on the bottom; right: y < 0.
+  corner_start_right: [0.0, -12.5, 0.0]
+  corner_start_right_bottom: [0.0, -12.5, -2.0]
+  corner_start_left: [0.0, 12.5, 0.0]
+  corner_start_left_bottom: [0.0, 12.5, -2.0]
+  corner_turn_right: [25.0, -12.5, 0.0]
+  corner_turn_right_bottom: [25.0, -12.5, -2.0]
+  corner_turn_left: [25.0, 12.5, 0.0]
+  corner_turn_left_bottom: [25.0, 12.5, -2.0]
+  # Lane 0, centre y = -11.25: bottom line ends (T centres), T bar ends, wall target crosses.
+  lane0_line_start: [2.0, -11.25, -2.0]
+  lane0_t_start_right: [2.0, -11.75, -2.0]
+  lane0_t_start_left: [2.0, -10.75, -2.0]
+  lane0_target_start: [0.0, -11.25, -0.3]
+  lane0_target_start_right: [0.0, -11.5, -0.3]
+  lane0_target_start_left: [0.0, -11.0, -0.3]
+  lane0_line_turn: [23.0, -11.25, -2.0]
+  lane0_t_turn_right: [23.0, -11.75, -2.0]
+  lane0_t_turn_left: [23.0, -10.75, -2.0]
+  lane0_target_turn: [25.0, -11.25, -0.3]
+  lane0_target_turn_right: [25.0, -11.5, -0.3]
+  lane0_target_turn_left: [25.0, -11.0, -0.3]
+  # Lane 1, centre y = -8.75: bottom line ends (T centres), T bar ends, wall target crosses.
+  lane1_line_start: [2.0, -8.75, -2.0]
+  lane1_t_start_right: [2.0, -9.25, -2.0]
+  lane1_t_start_left: [2.0, -8.25, -2.0]
+  lane1_target_start: [0.0, -8.75, -0.3]
+  lane1_target_start_right: [0.0, -9.0, -0.3]
+  lane1_target_start_left: [0.0, -8.5, -0.3]
+  lane1_line_turn: [23.0, -8.75, -2.0]
+  lane1_t_turn_right: [23.0, -9.25, -2.0]
+  lane1_t_turn_left: [23.0, -8.25, -2.0]
+  lane1_target_turn: [25.0, -8.75, -0.3]
+  lane1_target_turn_right: [25.0, -9.0, -0.3]
+  lane1_target_turn_left: [25.0, -8.5, -0.3]
+  # Lane 2, centre y = -6.25: bottom line ends (T centres), T bar ends, wall target crosses.
+  lane2_line_start: [2.0, -6.25, -2.0]
+  lane2_t_start_right: [2.0, -6.75, -2.0]
+  lane2_t_start_left: [2.0, -5.75, -2.0]
+  lane2_target_start: [0.0, -6.25, -0.3]
+  lane2_target_start_right: [0.0, -6.5, -0.3]
+  lane2_target_start_left: [0.0, -6.0, -0.3]
+  lane2_line_turn: [23.0, -6.25, -2.0]
+  lane2_t_turn_right: [23.0, -6.75, -2.0]
+  lane2_t_turn_left: [23.0, -5.75, -2.0]
+  lane2_target_turn: [25.0, -6.25, -0.3]
+  lane2_target_turn_right: [25.0, -6.5, -0.3]
+  lane2_target_turn_left: [25.0, -6.0, -0.3]
+  # Lane 3, centre y = -3.75: bottom line ends (T centres), T bar ends, wall target crosses.
+  lane3_line_start: [2.0, -3.75, -2.0]
+  lane3_t_start_right: [2.0, -4.25, -2.0]
+  lane3_t_start_left: [2.0, -3.25, -2.0]
+  lane3_target_start: [0.0, -3.75, -0.3]
+  lane3_target_start_right: [0.0, -4.0, -0.3]
+  lane3_target_start_left: [0.0, -3.5, -0.3]
+  lane3_line_turn: [23.0, -3.75, -2.0]
+  lane3_t_turn_right: [23.0, -4.25, -2.0]
+  lane3_t_turn_left: [23.0, -3.25, -2.0]
+  lane3_target_turn: [25.0, -3.75, -0.3]
+  lane3_target_turn_right: [25.0, -4.0, -0.3]
+  lane3_target_turn_left: [25.0, -3.5, -0.3]
+  # Lane 4, centre y = -1.25: bottom line ends (T centres), T bar ends, wall target crosses.
+  lane4_line_start: [2.0, -1.25, -2.0]
+  lane4_t_start_right: [2.0, -1.75, -2.0]
+  lane4_t_start_left: [2.0, -0.75, -2.0]
+  lane4_target_start: [0.0, -1.25, -0.3]
+  lane4_target_start_right: [0.0, -1.5, -0.3]
+  lane4_target_start_left: [0.0, -1.0, -0.3]
+  lane4_line_turn: [23.0, -1.25, -2.0]
+  lane4_t_turn_right: [23.0, -1.75, -2.0]
+  lane4_t_turn_left: [23.0, -0.75, -2.0]
+  lane4_target_turn: [25.0, -1.25, -0.3]
+  lane4_target_turn_right: [25.0, -1.5, -0.3]
+  lane4_target_turn_left: [25.0, -1.0, -0.3]
+  # Lane 5, centre y = 1.25: bottom line ends (T centres), T bar ends, wall target crosses.
+  lane5_line_start: [2.0, 1.25, -2.0]
+  lane5_t_start_right: [2.0, 0.75, -2.0]
+  lane5_t_start_left: [2.0, 1.75, -2.0]
+  lane5_target_start: [0.0, 1.25, -0.3]
+  lane5_target_start_right: [0.0, 1.0, -0.3]
+  lane5_target_start_left: [0.0, 1.5, -0.3]
+  lane5_line_turn: [23.0, 1.25, -2.0]
+  lane5_t_turn_right: [23.0, 0.75, -2.0]
+  lane5_t_turn_left: [23.0, 1.75, -2.0]
+  lane5_target_turn: [25.0, 1.25, -0.3]
+  lane5_target_turn_right: [25.0, 1.0, -0.3]
+  lane5_target_turn_left: [25.0, 1.5, -0.3]
+  # Lane 6, centre y = 3.75: bottom line ends (T centres), T bar ends, wall target crosses.
+  lane6_line_start: [2.0, 3.75, -2.0]
+  lane6_t_start_right: [2.0, 3.25, -2.0]
+  lane6_t_start_left: [2.0, 4.25, -2.0]
+  lane6_target_start: [0.0, 3.75, -0.3]
+  lane6_target_start_right: [0.0, 3.5, -0.3]
+  lane6_target_start_left: [0.0, 4.0, -0.3]
+  lane6_line_turn: [23.0, 3.75, -2.0]
+  lane6_t_turn_right: [23.0, 3.25, -2.0]
+  lane6_t_turn_left: [23.0, 4.25, -2.0]
+  lane6_target_turn: [25.0, 3.75, -0.3]
+  lane6_target_turn_right: [25.0, 3.5, -0.3]
+  lane6_target_turn_left: [25.0, 4.0, -0.3]
+  # Lane 7, centre y = 6.25: bottom line ends (T centres), T bar ends, wall target crosses.
+  lane7_line_start: [2.0, 6.25, -2.0]
+  lane7_t_start_right: [2.0, 5.75, -2.0]
+  lane7_t_start_left: [2.0, 6.75, -2.0]
+  lane7_target_start: [0.0, 6.25, -0.3]
+  lane7_target_start_right: [0.0, 6.0, -0.3]
+  lane7_target_start_left: [0.0, 6.5, -0.3]
+  lane7_line_turn: [23.0, 6.25, -2.0]
+  lane7_t_turn_right: [23.0, 5.75, -2.0]
+  lane7_t_turn_left: [23.0, 6.75, -2.0]
+  lane7_target_turn: [25.0, 6.25, -0.3]
+  lane7_target_turn_right: [25.0, 6.0, -0.3]
+  lane7_target_turn_left: [25.0, 6.5, -0.3]
+  # Lane 8, centre y = 8.75: bottom line ends (T centres), T bar ends, wall target crosses.
+  lane8_line_start: [2.0, 8.75, -2.0]
+  lane8_t_start_right: [2.0, 8.25, -2.0]
+  lane8_t_start_left: [2.0, 9.25, -2.0]
+  lane8_target_start: [0.0, 8.75, -0.3]
+  lane8_target_start_right: [0.0, 8.5, -0.3]
+  lane8_target_start_left: [0.0, 9.0, -0.3]
+  lane8_line_turn: [23.0, 8.75, -2.0]
+  lane8_t_turn_right: [23.0, 8.25, -2.0]
+  lane8_t_turn_left: [23.0, 9.25, -2.0]
+  lane8_target_turn: [25.0, 8.75, -0.3]
+  lane8_target_turn_right: [25.0, 8.5, -0.3]
+  lane8_target_turn_left: [25.0, 9.0, -0.3]
+  # Lane 9, centre y = 11.25: bottom line ends (T centres), T bar ends, wall target crosses.
+  lane9_line_start: [2.0, 11.25, -2.0]
+  lane9_t_start_right: [2.0, 10.75, -2.0]
+  lane9_t_start_left: [2.0, 11.75, -2.0]
+  lane9_target_start: [0.0, 11.25, -0.3]
+  lane9_target_start_right: [0.0, 11.0, -0.3]
+  lane9_target_start_left: [0.0, 11.5, -0.3]
+  lane9_line_turn: [23.0, 11.25, -2.0]
+  lane9_t_turn_right: [23.0, 10.75, -2.0]
+  lane9_t_turn_left: [23.0, 11.75, -2.0]
+  lane9_target_turn: [25.0, 11.25, -0.3]
+  lane9_target_turn_right: [25.0, 11.0, -0.3]
+  lane9_target_turn_left: [25.0, 11.5, -0.3]
+  # Lane rope k (between lanes k-1 and k) at the walls and at its 15 m floats.
+  rope1_start: [0.0, -10.0, 0.0]
+  rope1_15m_start: [15.0, -10.0, 0.0]
+  rope1_15m_turn: [10.0, -10.0, 0.0]
+  rope1_turn: [25.0, -10.0, 0.0]
+  rope2_start: [0.0, -7.5, 0.0]
+  rope2_15m_start: [15.0, -7.5, 0.0]
+  rope2_15m_turn: [10.0, -7.5, 0.0]
+  rope2_turn: [25.0, -7.5, 0.0]
+  rope3_start: [0.0, -5.0, 0.0]
+  rope3_15m_start: [15.0, -5.0, 0.0]
+  rope3_15m_turn: [10.0, -5.0, 0.0]
+  rope3_turn: [25.0, -5.0, 0.0]
+  rope4_start: [0.0, -2.5, 0.0]
+  rope4_15m_start: [15.0, -2.5, 0.0]
+  rope4_15m_turn: [10.0, -2.5, 0.0]
+  rope4_turn: [25.0, -2.5, 0.0]
+  rope5_start: [0.0, 0.0, 0.0]
+  rope5_15m_start: [15.0, 0.0, 0.0]
+  rope5_15m_turn: [10.0, 0.0, 0.0]
+  rope5_turn: [25.0, 0.0, 0.0]
+  rope6_start: [0.0, 2.5, 0.0]
+  rope6_15m_start: [15.0, 2.5, 0.0]
+  rope6_15m_turn: [10.0, 2.5, 0.0]
+  rope6_turn: [25.0, 2.5, 0.0]
+  rope7_start: [0.0, 5.0, 0.0]
+  rope7_15m_start: [15.0, 5.0, 0.0]
+  rope7_15m_turn: [10.0, 5.0, 0.0]
+  rope7_turn: [25.0, 5.0, 0.0]
+  rope8_start: [0.0, 7.5, 0.0]
+  rope8_15m_start: [15.0, 7.5, 0.0]
+  rope8_15m_turn: [10.0, 7.5, 0.0]
+  rope8_turn: [25.0, 7.5, 0.0]
+  rope9_start: [0.0, 10.0, 0.0]
+  rope9_15m_start: [15.0, 10.0, 0.0]
+  rope9_15m_turn: [10.0, 10.0, 0.0]
+  rope9_turn: [25.0, 10.0, 0.0]
