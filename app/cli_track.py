@@ -1,0 +1,136 @@
+"""``strokelab track``: a swimmer's 2D joint track from a video and the user's ONNX pose model.
+
+Each frame is decoded (:mod:`vision.video`), the pose model runs on it with the previous frame's
+swimmer box (padded) as its crop (the whole frame when there is none yet), and
+:mod:`vision.tracking` keeps one swimmer, repairs left/right swaps, fills short gaps and
+smooths; the Track2D is written as JSON. Printed: ``frames``, ``fps`` (the video's),
+``keypoints`` (how many of the skeleton's keypoints the track has positions for),
+``mean_score`` (over the points the model saw), ``gaps_filled``, ``swaps_repaired``,
+``inference_ms_per_frame`` (onnxruntime's run alone) and ``total_s`` (the whole command).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+
+from common.errors import StrokelabError
+
+SUMMARY_KEYS = ("frames", "fps", "keypoints", "mean_score", "gaps_filled", "swaps_repaired",
+                "inference_ms_per_frame", "total_s")
+
+
+def _check_out(out: Path) -> None:
+    if out.suffix.lower() != ".json":
+        raise StrokelabError(f"--out {out}: a track file ends in .json")
+    if out.is_dir():
+        raise StrokelabError(f"--out {out}: is a folder; give a file name like tracks.json")
+    if not out.parent.exists():
+        raise StrokelabError(f"--out {out}: no such folder {out.parent}")
+
+
+def run_track(video: Path, model: Path, out: Path, *, card: Path | None = None,
+              camera: Path | None = None, camera_name: str | None = None,
+              config: Path | None = None, progress=None) -> dict:
+    """Track the swimmer of ``video`` and write ``out``; returns the summary (SUMMARY_KEYS).
+    ``progress(done, total)`` is called after each frame (total None when the video does not
+    say how many frames it has)."""
+    from vision.camera import load_camera
+    from vision.keypoints import SKELETON
+    from vision.pose import load_model
+    from vision.tracking import SwimmerTracker, TrackingConfig
+    from vision.video import open_video
+
+    start = time.perf_counter()
+    _check_out(out)
+    cfg = TrackingConfig.load(config)
+    reader = open_video(video, prefetch=2)  # decode the next frames while the model runs
+    try:
+        info = reader.info
+        cam = None
+        if camera is not None:
+            cam = load_camera(camera, camera_name)
+            if tuple(int(v) for v in cam.size) != info.size:
+                raise StrokelabError(
+                    f"--camera {camera}: camera {cam.name!r} is calibrated for "
+                    f"{cam.size[0]}x{cam.size[1]} px but {video} is {info.size[0]}x"
+                    f"{info.size[1]} px; calibrate the camera at the video's resolution")
+        pose = load_model(model, card)
+        if progress is not None:
+            progress(0, info.frame_count or None)
+        tracker = SwimmerTracker(SKELETON, cfg, image_size=info.size)
+        infer_ms: list[float] = []
+        for frame in reader:
+            people = pose(frame.image, box=tracker.box())
+            infer_ms.append(float(pose.timings_ms.get("infer", 0.0)))
+            tracker.add(frame.t_s, people)
+            if progress is not None:
+                progress(frame.index + 1, info.frame_count or None)
+    finally:
+        reader.close()
+    track, rep = tracker.finish(str(video), pose.name, cam.name if cam is not None else None)
+    if rep.frames_seen == 0:
+        raise StrokelabError(f"{video}: the pose model {pose.name} found no person in any of "
+                             f"the {rep.frames} frames; check that the model card (--card) "
+                             f"describes the model, and that the swimmer is in view")
+    track.save(out)
+    seen = np.isfinite(track.keypoints).all(axis=2)
+    return {"frames": rep.frames, "fps": round(info.fps, 3),
+            "keypoints": int(seen.any(axis=0).sum()), "mean_score": round(rep.mean_score, 4),
+            "gaps_filled": rep.gaps_filled, "swaps_repaired": rep.swaps_repaired,
+            "inference_ms_per_frame": round(float(np.mean(infer_ms)), 3),
+            "total_s": round(time.perf_counter() - start, 3)}
+
+
+def track(
+    video: Annotated[Path, typer.Argument(help="The video to track (any file OpenCV reads).")],
+    model: Annotated[Path, typer.Option("--model", help="The ONNX pose model.")],
+    out: Annotated[Path, typer.Option("--out", help="Track file to write (.json).")],
+    card: Annotated[Path | None, typer.Option(
+        "--card", help="Model card YAML [default: the .yaml beside the model, if any].")] = None,
+    camera: Annotated[Path | None, typer.Option(
+        "--camera", help="The video's camera (calibration.toml); its name goes in the track.")]
+    = None,
+    camera_name: Annotated[str | None, typer.Option(
+        "--camera-name", help="Which camera of the --camera file.")] = None,
+    config: Annotated[Path | None, typer.Option(
+        "--config", help="Tracking config [default: sample_configs/tracking.yaml].")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+) -> None:
+    """Track one swimmer's joints through a video with an ONNX pose model."""
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeRemainingColumn,
+    )
+
+    try:
+        if as_json or not sys.stderr.isatty():
+            s = run_track(video, model, out, card=card, camera=camera, camera_name=camera_name,
+                          config=config)
+        else:
+            with Progress(TextColumn(f"tracking {video.name}"), BarColumn(),
+                          MofNCompleteColumn(), TimeRemainingColumn(), transient=True) as bar:
+                task = bar.add_task("track", total=None)
+                s = run_track(video, model, out, card=card, camera=camera,
+                              camera_name=camera_name, config=config,
+                              progress=lambda done, total: bar.update(task, completed=done,
+                                                                      total=total))
+    except StrokelabError as e:  # one line and exit code 2, as app.cli.main does
+        typer.echo(f"strokelab: error: {e}", err=True)
+        raise typer.Exit(2) from None
+    if as_json:
+        typer.echo(json.dumps({k: s[k] for k in SUMMARY_KEYS}))
+        return
+    typer.echo(f"{video.name}: {s['frames']} frames at {s['fps']:g} fps, {s['keypoints']} "
+               f"keypoints, mean score {s['mean_score']:.2f}, {s['gaps_filled']} gaps filled, "
+               f"{s['swaps_repaired']} swaps repaired, inference {s['inference_ms_per_frame']:.1f}"
+               f" ms/frame, {s['total_s']:.1f} s; wrote {out}")

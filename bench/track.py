@@ -1,0 +1,195 @@
+"""Cost of the tracking pipeline per 1080p frame, without the model's inference (``make bench``).
+
+Stages, each timed per frame:
+
+- ``decode``: reading a generated 1920x1080 H.264 MP4 (written by vision.video: moving shapes on
+  a textured background) with vision.video's reader;
+- ``pose preprocess`` and ``pose decode``: a pose adapter's own work around onnxruntime (the
+  affine crop, normalisation and layout of the input; the heatmap peak search and the mapping
+  back to the frame), read from ``PoseModel.timings_ms`` with a tiny heatmap ONNX model built
+  with onnx.helper (input 256x192, 17 maps of 64x48) whose inference is excluded; skipped when
+  vision.pose is not installed;
+- ``tracking``: selection among two people, swap repair, gap filling and Butterworth smoothing
+  (vision.tracking.build_track) of noisy synthetic 18-keypoint detections.
+
+Target: the sum <= 5 ms per frame. Prints a table, writes ``bench/results/track.json``.
+
+    python bench/track.py [--frames 90] [--track-frames 3000] [--repeats 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from common.files import atomic_write_text
+from vision.keypoints import SKELETON
+from vision.tracking import TrackingConfig, build_track
+from vision.video import open_video, write_video
+
+RESULTS = Path(__file__).resolve().parent / "results" / "track.json"
+TARGET_MS = 5.0
+W, H, FPS = 1920, 1080, 30.0
+
+
+def make_video(path: Path, frames: int) -> None:
+    """A 1080p H.264 clip: a smooth textured background and a moving bright ellipse."""
+    rng = np.random.default_rng(0)
+    base = cv2.resize(rng.integers(0, 255, (H // 16, W // 16, 3), dtype=np.uint8), (W, H),
+                      interpolation=cv2.INTER_CUBIC)
+
+    def frame(i: int) -> np.ndarray:
+        img = np.roll(base, 3 * i, axis=1)
+        cv2.ellipse(img, (300 + 12 * i, 540), (220, 60), 0, 0, 360, (240, 240, 240), -1)
+        return img
+
+    write_video(path, (frame(i) for i in range(frames)), FPS)
+
+
+def time_decode(path: Path, repeats: int) -> tuple[float, float, int]:
+    """Best of ``repeats``: milliseconds per frame to read the clip with vision.video (decode and
+    conversion to BGR), and to decode it alone (``cv2.VideoCapture.grab``); its frame count."""
+    best_read = best_grab = np.inf
+    n = 0
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        n = sum(1 for _ in open_video(path))
+        best_read = min(best_read, 1e3 * (time.perf_counter() - t0) / n)
+        cap = cv2.VideoCapture(str(path), cv2.CAP_FFMPEG)
+        t0 = time.perf_counter()
+        grabbed = 0
+        while cap.grab():
+            grabbed += 1
+        best_grab = min(best_grab, 1e3 * (time.perf_counter() - t0) / max(grabbed, 1))
+        cap.release()
+    return best_read, best_grab, n
+
+
+def _tiny_heatmap_model(path: Path) -> None:
+    import onnx
+    from onnx import TensorProto, helper
+
+    nodes = [helper.make_node("AveragePool", ["input"], ["pooled"], kernel_shape=[5, 5],
+                              strides=[4, 4], pads=[2, 2, 2, 2], count_include_pad=0),
+             helper.make_node("ReduceSum", ["pooled", "axes"], ["summed"], keepdims=1),
+             helper.make_node("Sigmoid", ["summed"], ["map"]),
+             helper.make_node("Expand", ["map", "shape"], ["heatmaps"])]
+    inits = [helper.make_tensor("axes", TensorProto.INT64, [1], [1]),
+             helper.make_tensor("shape", TensorProto.INT64, [4], [1, 17, 64, 48])]
+    graph = helper.make_graph(
+        nodes, "bench_heatmap",
+        [helper.make_tensor_value_info("input", TensorProto.FLOAT, [1, 3, 256, 192])],
+        [helper.make_tensor_value_info("heatmaps", TensorProto.FLOAT, [1, 17, 64, 48])],
+        initializer=inits)
+    m = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 17)])
+    m.ir_version = 8
+    onnx.save(m, path)
+
+
+def time_pose(path: Path, folder: Path) -> dict[str, float] | None:
+    """Median preprocess and decode milliseconds of the heatmap adapter on the clip's frames."""
+    try:
+        from vision.pose import load_model
+    except ImportError:
+        return None
+    model_path = folder / "bench_heatmap.onnx"
+    _tiny_heatmap_model(model_path)
+    model = load_model(model_path)
+    pre, dec, infer = [], [], []
+    box = (150.0, 380.0, 950.0, 700.0)
+    for f in open_video(path):
+        model(f.image, box=box)
+        pre.append(model.timings_ms["preprocess"])
+        dec.append(model.timings_ms["decode"])
+        infer.append(model.timings_ms["infer"])
+    return {"preprocess": float(np.median(pre)), "decode": float(np.median(dec)),
+            "infer_tiny_model": float(np.median(infer))}
+
+
+@dataclass
+class _Pose:
+    keypoints: np.ndarray
+    scores: np.ndarray
+    box: tuple[float, float, float, float]
+    score: float
+
+
+def time_tracking(frames: int) -> float:
+    """Milliseconds per frame of build_track on two noisy people, with gaps and a swap."""
+    rng = np.random.default_rng(1)
+    K = len(SKELETON)
+    body = rng.uniform(-150, 150, (K, 2))
+    t = np.arange(frames) / FPS
+    results = []
+    for i in range(frames):
+        people = []
+        for offset, score in ((np.array([300.0 + 4 * i, 540]), 0.8),
+                              (np.array([1500.0, 300]), 0.9)):
+            kp = body + offset + rng.normal(0, 2.0, (K, 2))
+            sc = rng.uniform(0.2, 1.0, K)
+            lo, hi = kp.min(0), kp.max(0)
+            people.append(_Pose(kp, sc, (*lo, *hi), score))
+        if i % 50 == 7:
+            people = people[1:]  # the swimmer is missed now and then
+        results.append(people)
+    cfg = TrackingConfig.load()
+    build_track(results[:50], t[:50], names=SKELETON, config=cfg)  # warm
+    t0 = time.perf_counter()
+    build_track(results, t, names=SKELETON, config=cfg)
+    return 1e3 * (time.perf_counter() - t0) / frames
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--frames", type=int, default=90, help="1080p frames to decode")
+    ap.add_argument("--track-frames", type=int, default=3000, help="frames of detections")
+    ap.add_argument("--repeats", type=int, default=3, help="best of this many decodes")
+    args = ap.parse_args()
+    cv2.setNumThreads(os.cpu_count() or 1)
+    with tempfile.TemporaryDirectory(prefix="strokelab_bench_") as d:
+        clip = Path(d) / "clip_1080p.mp4"
+        make_video(clip, args.frames)
+        decode_ms, grab_ms, n = time_decode(clip, args.repeats)
+        pose = time_pose(clip, Path(d))
+    track_ms = time_tracking(args.track_frames)
+    stages = {"decode": decode_ms}
+    if pose is not None:
+        stages["pose preprocess"] = pose["preprocess"]
+        stages["pose decode"] = pose["decode"]
+    stages["tracking"] = track_ms
+    total = sum(stages.values())
+    print(f"strokelab track bench: ms per {W}x{H} frame, model inference excluded "
+          f"({n} frames decoded, {args.track_frames} tracked, {os.cpu_count()} cores)")
+    print(f"{'stage':18} {'ms':>8}")
+    for k, v in stages.items():
+        print(f"{k:18} {v:8.3f}")
+    print(f"{'total':18} {total:8.3f}   target <= {TARGET_MS:g} ms: "
+          f"{'met' if total <= TARGET_MS else 'NOT met'}")
+    print(f"(of decode, H.264 alone: {grab_ms:.3f} ms; the rest is the conversion to BGR)")
+    if pose is None:
+        print("(vision.pose not available: the adapters' preprocess and decode are not counted)")
+    else:
+        print(f"(the tiny model's own inference, not counted: {pose['infer_tiny_model']:.3f} ms)")
+    RESULTS.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(RESULTS, json.dumps({
+        "command": f"python bench/track.py --frames {args.frames} "
+                   f"--track-frames {args.track_frames}",
+        "machine": platform.machine(), "cpus": os.cpu_count(), "frame_size": [W, H],
+        "ms_per_frame": stages, "h264_decode_alone_ms": grab_ms, "total_ms_per_frame": total,
+        "target_ms": TARGET_MS,
+        "target_met": total <= TARGET_MS,
+        "tiny_model_infer_ms": pose["infer_tiny_model"] if pose else None}, indent=2) + "\n")
+    print(f"wrote {RESULTS}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,170 @@
+"""vision.video: H.264 MP4 written and read back (frames, times, pixels), what the file holds
+(codec, pixel format, moov before mdat, read from the file itself), and clear errors for files
+that are not videos or are truncated, with no output left behind by a failed write."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+import pytest
+
+from vision.errors import VisionError
+from vision.video import Mp4Writer, mp4_boxes, open_video, probe_mp4, video_info, write_video
+
+W, H, FPS, N = 96, 64, 25.0, 30
+
+
+def _frame(i: int) -> np.ndarray:
+    """A grey background, a fixed colour bar, and a white disc moving 1.5 px per frame."""
+    img = np.full((H, W, 3), 40, np.uint8)
+    cv2.rectangle(img, (0, 50), (W - 1, H - 1), (0, 0, 200), -1)  # red in BGR
+    cv2.circle(img, (20 + round(1.5 * i), 25), 8, (255, 255, 255), -1, cv2.LINE_AA)
+    return img
+
+
+def _disc_centre(img: np.ndarray) -> np.ndarray:
+    g = cv2.cvtColor(img, cv2.COLOR_BGR2GRAY)[:48].astype(float) - 40
+    g[g < 0] = 0
+    ys, xs = np.mgrid[: g.shape[0], : g.shape[1]]
+    return np.array([(xs * g).sum(), (ys * g).sum()]) / g.sum()
+
+
+@pytest.fixture(scope="module")
+def video(tmp_path_factory):
+    path = tmp_path_factory.mktemp("video") / "moving_disc.mp4"
+    write_video(path, (_frame(i) for i in range(N)), FPS)
+    return path
+
+
+def test_reads_back_frames_times_and_pixels(video):
+    with open_video(video) as r:
+        assert r.info.size == (W, H) and r.info.fps == pytest.approx(FPS)
+        assert r.info.frame_count == N
+        t, images = r.read_all()
+    assert len(images) == N
+    np.testing.assert_allclose(t, np.arange(N) / FPS, atol=1e-3)
+    for i in (0, 7, N - 1):
+        diff = np.abs(images[i].astype(int) - _frame(i).astype(int))
+        assert diff.mean() < 2.0, i  # crf 18: visually lossless
+        np.testing.assert_allclose(_disc_centre(images[i]), _disc_centre(_frame(i)), atol=0.3)
+    assert images[3][58, 40].tolist() == pytest.approx([0, 0, 200], abs=12)
+
+
+def test_file_is_browser_playable_h264(video):
+    info = probe_mp4(video)
+    assert (info.codec, info.pix_fmt, info.size) == ("h264", "yuv420p", (W, H))
+    assert info.fps == pytest.approx(FPS)
+    boxes = mp4_boxes(video)
+    assert boxes[0] == "ftyp" and boxes.index("moov") < boxes.index("mdat")
+    assert info.faststart and info.browser_playable
+
+
+def test_odd_size_is_padded_to_even(tmp_path):
+    path = tmp_path / "odd.mp4"
+    img = np.full((33, 51, 3), 128, np.uint8)
+    write_video(path, [img, img, img], 10)
+    assert probe_mp4(path).size == (52, 34)
+    _, images = open_video(path).read_all()
+    assert len(images) == 3 and images[0].shape == (34, 52, 3)
+    assert abs(int(images[0][33, 51, 1]) - 128) <= 3  # the padding repeats the edge
+
+
+def test_truncated_video_is_a_clear_error(video, tmp_path):
+    data = video.read_bytes()
+    cut = tmp_path / "cut.mp4"
+    cut.write_bytes(data[: len(data) // 2])
+    r = open_video(cut)  # the index (moov) is at the front, so it opens ...
+    assert video_info(cut).frame_count == N
+    with pytest.raises(VisionError, match=rf"cut.mp4: the video ends after \d+ of the {N} "
+                                          r"frames it declares; the file is truncated"):
+        for _ in r:
+            pass
+    head = tmp_path / "head.mp4"
+    head.write_bytes(data[:300])  # ... but not without its index
+    with pytest.raises(VisionError, match="cannot read this file as a video"):
+        open_video(head)
+
+
+def test_text_file_named_mp4_is_a_clear_error(tmp_path):
+    fake = tmp_path / "clip.mp4"
+    fake.write_text("not a video\n" * 50)
+    with pytest.raises(VisionError, match=r"clip.mp4: cannot read this file as a video \(not "
+                                          r"a video"):
+        open_video(fake)
+    with pytest.raises(VisionError, match="not an MP4 file"):
+        probe_mp4(fake)
+    with pytest.raises(VisionError, match="no such video file"):
+        open_video(tmp_path / "missing.mp4")
+
+
+def test_failed_write_leaves_nothing(tmp_path):
+    out = tmp_path / "out.mp4"
+    with pytest.raises(VisionError, match=r"frame 2 is \(64, 95, 3\) uint8"), \
+            Mp4Writer(out, FPS, (W, H)) as w:
+        w.write(_frame(0))
+        w.write(_frame(1))
+        w.write(_frame(2)[:, :95])
+    with pytest.raises(RuntimeError, match="boom"), Mp4Writer(out, FPS, (W, H)) as w:
+        w.write(_frame(0))
+        raise RuntimeError("boom")
+    assert list(tmp_path.iterdir()) == []
+    with pytest.raises(VisionError, match="no frames"):
+        write_video(out, [], FPS)
+    assert not out.exists()
+
+
+def test_reader_is_read_once(video):
+    r = open_video(video)
+    assert sum(1 for _ in r) == N
+    with pytest.raises(VisionError, match="read once"):
+        iter(r)
+
+
+def test_prefetching_reader_gives_the_same_frames(video, tmp_path):
+    import threading
+
+    t0, images0 = open_video(video).read_all()
+    t1, images1 = open_video(video, prefetch=4).read_all()
+    np.testing.assert_array_equal(t0, t1)
+    assert all(np.array_equal(a, b) for a, b in zip(images0, images1, strict=True))
+    before = threading.active_count()
+    r = open_video(video, prefetch=2)
+    for f in r:
+        if f.index == 3:
+            break
+    r.close()  # stops the decoding thread
+    assert threading.active_count() == before
+    cut = tmp_path / "cut.mp4"
+    data = video.read_bytes()
+    cut.write_bytes(data[: len(data) // 2])
+    with pytest.raises(VisionError, match="truncated"):
+        open_video(cut, prefetch=3).read_all()
+
+
+def test_reads_other_containers(tmp_path):
+    """Any file OpenCV reads: an MJPEG AVI written by OpenCV, and a raw H.264 stream that does
+    not say how many frames it has (times then come from the frame rate)."""
+    import imageio_ffmpeg
+
+    avi = tmp_path / "clip.avi"
+    w = cv2.VideoWriter(str(avi), cv2.VideoWriter_fourcc(*"MJPG"), 12.0, (W, H))
+    for i in range(10):
+        w.write(_frame(i))
+    w.release()
+    with open_video(avi) as r:
+        assert (r.info.frame_count, r.info.fps, r.info.fourcc) == (10, 12.0, "MJPG")
+        t, images = r.read_all()
+    np.testing.assert_allclose(t, np.arange(10) / 12.0, atol=1e-3)
+    np.testing.assert_allclose(_disc_centre(images[9]), _disc_centre(_frame(9)), atol=0.3)
+    raw = tmp_path / "clip.h264"
+    gen = imageio_ffmpeg.write_frames(str(raw), (W, H), pix_fmt_in="bgr24", fps=25,
+                                      codec="libx264", macro_block_size=1,
+                                      output_params=["-f", "h264"])
+    gen.send(None)
+    for i in range(8):
+        gen.send(_frame(i))
+    gen.close()
+    with open_video(raw) as r:
+        assert r.info.frame_count == 0 and r.info.duration_s is None
+        t, images = r.read_all()
+    assert len(images) == 8 and np.all(np.diff(t) > 0)

@@ -1,0 +1,436 @@
+"""Video in and out: read any file OpenCV can decode, frame by frame with timestamps; write
+browser-playable H.264 MP4; check what an MP4 file holds.
+
+Reading (:func:`open_video`) uses ``cv2.VideoCapture`` (its FFmpeg backend). Each frame comes
+with its index and its time in seconds: the decoder's presentation time
+(``CAP_PROP_POS_MSEC``) while that increases, ``index / fps`` otherwise. A file that does not
+open, declares no frames, or ends before the frame count its header declares (a truncated or
+damaged file) raises :class:`~vision.errors.VisionError` saying so.
+
+Writing (:class:`Mp4Writer`, :func:`write_video`) pipes BGR frames to the ffmpeg binary that
+imageio-ffmpeg ships: libx264, ``yuv420p`` (the pixel format browsers play), ``-movflags
++faststart`` (the ``moov`` index before the ``mdat`` media data, so playback starts before the
+whole file has arrived). yuv420p needs even dimensions: an odd width or height is padded by one
+replicated edge pixel. The file appears whole or not at all (written to a temporary file beside
+it, renamed on success; OpenCV's own ``mp4v`` is not playable in browsers and its ``avc1`` writer
+fails on these machines).
+
+:func:`probe_mp4` reads codec, pixel format, size and frame rate from ``ffmpeg -i`` (there is
+no ffprobe here) and the order of the top-level MP4 boxes from the file itself.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import queue
+import re
+import struct
+import subprocess
+import threading
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from common.files import atomic_path
+from vision.errors import VisionError
+
+log = logging.getLogger(__name__)
+
+# FFmpeg's own messages about a damaged stream would reach the terminal beside our error; its
+# log level is read once, when OpenCV first opens a file.
+os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")  # AV_LOG_QUIET
+
+#: A truncated file may still decode a frame or two fewer than declared by rounding of the
+#: container's duration; fewer than this fraction of the declared frames is an error.
+TRUNCATION_TOLERANCE = 0.02
+
+
+@dataclass(frozen=True)
+class VideoInfo:
+    """What a video file declares: ``size`` (width, height) px, ``fps`` frames per second,
+    ``frame_count`` frames (from the container, 0 when it does not say; :class:`VideoReader`
+    checks it while reading), ``duration_s`` = frame_count / fps, ``fourcc`` the codec tag
+    OpenCV reports."""
+
+    path: str
+    size: tuple[int, int]
+    fps: float
+    frame_count: int
+    fourcc: str
+
+    @property
+    def duration_s(self) -> float | None:
+        return self.frame_count / self.fps if self.frame_count else None
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One decoded frame: ``index`` from 0, ``t_s`` its time in seconds, ``image`` [H,W,3]
+    uint8 BGR."""
+
+    index: int
+    t_s: float
+    image: np.ndarray
+
+
+@contextlib.contextmanager
+def _quiet_opencv():
+    """OpenCV's warning on a file it cannot open is ours to report: silence it meanwhile."""
+    level = cv2.utils.logging.getLogLevel()
+    cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_ERROR)
+    try:
+        yield
+    finally:
+        cv2.utils.logging.setLogLevel(level)
+
+
+def _fourcc(cap: cv2.VideoCapture) -> str:
+    code = int(cap.get(cv2.CAP_PROP_FOURCC))
+    text = "".join(chr((code >> (8 * i)) & 0xFF) for i in range(4))
+    return text if text.isprintable() and text.strip() else f"0x{code:08x}"
+
+
+class VideoReader:
+    """A video opened for reading; iterate it for :class:`Frame` objects (once), or use
+    :meth:`read_all`. Close it (or use ``with``) to release the decoder. ``prefetch`` frames are
+    decoded ahead in a thread (0: none).
+
+    Raises :class:`VisionError` on open when the file is missing, is not a video, or declares no
+    frame rate; and while iterating when no frame decodes, or the stream ends (or a frame fails
+    to decode) before ``info.frame_count`` frames less :data:`TRUNCATION_TOLERANCE`.
+    """
+
+    def __init__(self, path: Path, prefetch: int = 0):
+        path = Path(path)
+        self._prefetch = max(0, int(prefetch))
+        if not path.exists():
+            raise VisionError(f"{path}: no such video file")
+        if path.is_dir():
+            raise VisionError(f"{path} is a folder; give a video file")
+        with _quiet_opencv():
+            cap = cv2.VideoCapture(str(path), cv2.CAP_FFMPEG)
+        if not cap.isOpened():
+            cap.release()
+            raise VisionError(f"{path}: cannot read this file as a video (not a video, or "
+                              f"damaged or truncated so that its header is missing); give a "
+                              f"video file that a player opens, such as .mp4, .mov or .avi")
+        fps = float(cap.get(cv2.CAP_PROP_FPS))
+        count = cap.get(cv2.CAP_PROP_FRAME_COUNT)
+        count = round(count) if np.isfinite(count) and count > 0 else 0
+        if count == 0:  # a raw stream (.h264) or a container without an index
+            log.info("%s: the video does not say how many frames it has", path)
+        w = int(cap.get(cv2.CAP_PROP_FRAME_WIDTH))
+        h = int(cap.get(cv2.CAP_PROP_FRAME_HEIGHT))
+        if not (np.isfinite(fps) and fps > 0) or w <= 0 or h <= 0:
+            cap.release()
+            raise VisionError(f"{path}: the video declares {fps:g} fps, {w}x{h} px; it is "
+                              f"damaged or not a video file")
+        self.info = VideoInfo(str(path), (w, h), fps, count, _fourcc(cap))
+        self._cap: cv2.VideoCapture | None = cap
+        self._source: Iterator[tuple[np.ndarray, float]] | None = None
+        self._started = False
+
+    def __enter__(self) -> VideoReader:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        source, self._source = self._source, None
+        if source is not None:
+            source.close()  # stops and joins a prefetch thread before the decoder goes
+        if self._cap is not None:
+            self._cap.release()
+            self._cap = None
+
+    def __iter__(self) -> Iterator[Frame]:
+        if self._started or self._cap is None:
+            raise VisionError(f"{self.info.path}: a VideoReader is read once; open the video "
+                              f"again to read it again")
+        self._started = True
+        return self._frames()
+
+    def _decoded(self) -> Iterator[tuple[np.ndarray, float]]:
+        """(image, decoder time in ms) until the stream ends."""
+        cap = self._cap
+        assert cap is not None
+        while True:
+            ok, image = cap.read()
+            if not ok or image is None:
+                return
+            yield image, float(cap.get(cv2.CAP_PROP_POS_MSEC))
+
+    def _prefetched(self) -> Iterator[tuple[np.ndarray, float]]:
+        """:meth:`_decoded` run ahead in a thread (OpenCV decodes without holding the GIL)."""
+        q: queue.Queue = queue.Queue(maxsize=self._prefetch)
+        stop = threading.Event()
+        end = object()
+
+        def put(item) -> bool:
+            while not stop.is_set():
+                try:
+                    q.put(item, timeout=0.05)
+                    return True
+                except queue.Full:
+                    continue
+            return False
+
+        def produce() -> None:
+            try:
+                for item in self._decoded():
+                    if not put(item):
+                        return
+                put(end)
+            except BaseException as e:  # handed to the reader
+                put(e)
+
+        worker = threading.Thread(target=produce, name="video-prefetch", daemon=True)
+        worker.start()
+        try:
+            while (item := q.get()) is not end:
+                if isinstance(item, BaseException):
+                    raise item
+                yield item
+        finally:
+            stop.set()
+            with contextlib.suppress(queue.Empty):
+                while True:
+                    q.get_nowait()
+            worker.join()
+
+    def _frames(self) -> Iterator[Frame]:
+        info = self.info
+        last_t = -np.inf
+        use_pts = True
+        index = 0
+        self._source = self._prefetched() if self._prefetch else self._decoded()
+        try:
+            for image, t_ms in self._source:
+                t = t_ms / 1000.0
+                if use_pts and not (np.isfinite(t) and t > last_t):
+                    if index > 0:
+                        log.debug("%s: decoder times stop increasing at frame %d; using "
+                                  "index / fps", info.path, index)
+                    use_pts = False
+                if not use_pts:
+                    t = max(index / info.fps, last_t + 1.0 / info.fps)
+                last_t = t
+                if image.ndim == 2:
+                    image = cv2.cvtColor(image, cv2.COLOR_GRAY2BGR)
+                yield Frame(index, t, image)
+                index += 1
+        finally:
+            self.close()
+        if index == 0 and info.frame_count == 0:
+            raise VisionError(f"{info.path}: no frame of this video can be decoded; the file "
+                              f"is damaged or truncated (copy or export it again)")
+        if index < info.frame_count * (1.0 - TRUNCATION_TOLERANCE) - 1:
+            raise VisionError(f"{info.path}: the video ends after {index} of the "
+                              f"{info.frame_count} frames it declares; the file is truncated "
+                              f"or damaged (copy or export it again)")
+
+    def read_all(self) -> tuple[np.ndarray, list[np.ndarray]]:
+        """All frames: times ``t`` [T] s and the list of T images [H,W,3] uint8 BGR."""
+        frames = list(self)
+        return np.array([f.t_s for f in frames]), [f.image for f in frames]
+
+
+def open_video(path: Path, prefetch: int = 0) -> VideoReader:
+    """Open a video file for reading (see :class:`VideoReader`); ``prefetch`` > 0 decodes up to
+    that many frames ahead in a background thread, overlapping decoding with the caller's work
+    (a pose model, say)."""
+    return VideoReader(path, prefetch)
+
+
+def video_info(path: Path) -> VideoInfo:
+    """What a video file declares (size, fps, frame count), without decoding it."""
+    with VideoReader(path) as r:
+        return r.info
+
+
+# --------------------------------------------------------------------------------------------
+# Writing
+# --------------------------------------------------------------------------------------------
+
+
+class Mp4Writer:
+    """Write BGR frames [H,W,3] uint8 to a browser-playable H.264 MP4 (see the module docstring).
+
+    ``size`` is (width, height) px; every frame must have it. ``crf`` is x264's constant rate
+    factor (0 lossless .. 51 worst; 18 is visually lossless), ``preset`` its speed/size
+    trade-off. Use as a context manager: the file appears on a clean exit and nothing is left
+    behind on an error.
+    """
+
+    def __init__(self, path: Path, fps: float, size: tuple[int, int], *, crf: int = 18,
+                 preset: str = "veryfast"):
+        self.path = Path(path)
+        if not (np.isfinite(fps) and fps > 0):
+            raise VisionError(f"{self.path}: the frame rate must be > 0 fps (got {fps!r})")
+        w, h = (int(v) for v in size)
+        if w < 2 or h < 2:
+            raise VisionError(f"{self.path}: a video is at least 2x2 px (got {w}x{h})")
+        if not 0 <= crf <= 51:
+            raise VisionError(f"{self.path}: crf runs from 0 (lossless) to 51 (got {crf})")
+        self.fps, self.size = float(fps), (w, h)
+        self.out_size = (w + w % 2, h + h % 2)
+        if self.out_size != self.size:
+            log.info("%s: %dx%d padded to %dx%d (yuv420p needs even dimensions)", self.path,
+                     w, h, *self.out_size)
+        self._crf, self._preset = crf, preset
+        self._atomic = None
+        self._gen = None
+        self.frames_written = 0
+
+    def __enter__(self) -> Mp4Writer:
+        import imageio_ffmpeg
+
+        self._atomic = atomic_path(self.path)
+        try:
+            tmp = self._atomic.__enter__()
+        except OSError as e:
+            raise VisionError(f"cannot write {self.path}: {e.strerror or e}") from None
+        self._gen = imageio_ffmpeg.write_frames(
+            str(tmp), self.out_size, pix_fmt_in="bgr24", pix_fmt_out="yuv420p", fps=self.fps,
+            codec="libx264", quality=None, macro_block_size=1, ffmpeg_log_level="error",
+            output_params=["-crf", str(self._crf), "-preset", self._preset,
+                           "-sws_flags", "accurate_rnd+full_chroma_int",
+                           "-movflags", "+faststart", "-f", "mp4"])
+        self._gen.send(None)
+        return self
+
+    def write(self, image: np.ndarray) -> None:
+        """Append one frame [H,W,3] uint8 BGR (or [H,W] gray)."""
+        if self._gen is None:
+            raise RuntimeError("Mp4Writer.write outside its `with` block")
+        image = np.asarray(image)
+        if image.ndim == 2:
+            image = cv2.cvtColor(image, cv2.COLOR_GRAY2BGR)
+        w, h = self.size
+        if image.shape != (h, w, 3) or image.dtype != np.uint8:
+            raise VisionError(f"{self.path}: frame {self.frames_written} is "
+                              f"{image.shape} {image.dtype}; this video takes ({h}, {w}, 3) "
+                              f"uint8 BGR frames")
+        if self.out_size != self.size:
+            image = cv2.copyMakeBorder(image, 0, self.out_size[1] - h, 0, self.out_size[0] - w,
+                                       cv2.BORDER_REPLICATE)
+        self._gen.send(np.ascontiguousarray(image))
+        self.frames_written += 1
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        gen, self._gen = self._gen, None
+        atomic, self._atomic = self._atomic, None
+        try:
+            if gen is not None:
+                gen.close()  # waits for ffmpeg to finish the file
+            if exc_type is None and self.frames_written == 0:
+                raise VisionError(f"{self.path}: no frames were written; a video needs at "
+                                  f"least one")
+        except BaseException as e:
+            atomic.__exit__(type(e), e, e.__traceback__)
+            if isinstance(e, VisionError):
+                raise
+            raise VisionError(f"cannot write {self.path}: ffmpeg failed ({e})") from None
+        atomic.__exit__(exc_type, exc, tb)
+
+
+def write_video(path: Path, frames: Iterable[np.ndarray], fps: float, **kw) -> Path:
+    """Write frames [H,W,3] uint8 BGR (all one size) to a browser-playable H.264 MP4."""
+    it = iter(frames)
+    try:
+        first = np.asarray(next(it))
+    except StopIteration:
+        raise VisionError(f"{path}: no frames were given; a video needs at least one") from None
+    with Mp4Writer(path, fps, (first.shape[1], first.shape[0]), **kw) as out:
+        out.write(first)
+        for image in it:
+            out.write(image)
+    return Path(path)
+
+
+# --------------------------------------------------------------------------------------------
+# Inspecting an MP4
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Mp4Info:
+    """What an MP4 file holds: the first video stream's ``codec`` (ffmpeg's name, e.g. 'h264')
+    and ``pix_fmt`` (e.g. 'yuv420p'), ``size`` (w, h) px, ``fps``; ``boxes`` the top-level MP4
+    box types in file order; ``faststart`` whether 'moov' comes before 'mdat'."""
+
+    codec: str
+    pix_fmt: str
+    size: tuple[int, int]
+    fps: float
+    boxes: tuple[str, ...]
+
+    @property
+    def faststart(self) -> bool:
+        b = self.boxes
+        return "moov" in b and "mdat" in b and b.index("moov") < b.index("mdat")
+
+    @property
+    def browser_playable(self) -> bool:
+        return self.codec == "h264" and self.pix_fmt == "yuv420p" and self.faststart
+
+
+def mp4_boxes(path: Path) -> tuple[str, ...]:
+    """The top-level box (atom) types of an ISO-BMFF (MP4/MOV) file, in file order.
+
+    Each box starts with a 32-bit big-endian size and a 4-character type; size 1 means a
+    64-bit size follows, size 0 means the box runs to the end of the file.
+    """
+    path = Path(path)
+    boxes: list[str] = []
+    with path.open("rb") as f:
+        end = f.seek(0, 2)
+        pos = 0
+        while pos + 8 <= end:
+            f.seek(pos)
+            size, kind = struct.unpack(">I4s", f.read(8))
+            header = 8
+            if size == 1:
+                (size,) = struct.unpack(">Q", f.read(8))
+                header = 16
+            elif size == 0:
+                size = end - pos
+            name = kind.decode("latin-1")
+            if size < header or not name.isprintable():
+                raise VisionError(f"{path}: not an MP4 file (bad box at byte {pos})")
+            boxes.append(name)
+            pos += size
+    if not boxes or boxes[0] not in ("ftyp", "styp", "moov", "mdat", "free", "wide", "skip"):
+        raise VisionError(f"{path}: not an MP4 file (it starts with {boxes[:1]})")
+    return tuple(boxes)
+
+
+_STREAM = re.compile(r"Stream #\d+:\d+.*?: Video: (?P<codec>\w+)[^,]*, (?P<pix>\w+)"
+                     r"(?:\([^)]*\))?, (?P<w>\d+)x(?P<h>\d+)")
+_FPS = re.compile(r"([\d.]+) fps")
+
+
+def probe_mp4(path: Path) -> Mp4Info:
+    """Codec, pixel format, size and fps of the first video stream (``ffmpeg -i``) and the
+    top-level box order of an MP4 file."""
+    import imageio_ffmpeg
+
+    path = Path(path)
+    if not path.is_file():
+        raise VisionError(f"{path}: no such video file")
+    boxes = mp4_boxes(path)
+    run = subprocess.run([imageio_ffmpeg.get_ffmpeg_exe(), "-hide_banner", "-i", str(path)],
+                         capture_output=True, text=True, timeout=60, check=False)
+    for line in run.stderr.splitlines():
+        m = _STREAM.search(line)
+        if m:
+            fps = _FPS.search(line)
+            return Mp4Info(m["codec"], m["pix"], (int(m["w"]), int(m["h"])),
+                           float(fps.group(1)) if fps else float("nan"), boxes)
+    raise VisionError(f"{path}: ffmpeg finds no video stream in it")
