@@ -1,7 +1,7 @@
 """The model card: a small YAML beside the ``.onnx`` (same stem, ``.yaml``) saying how to feed a
 pose model and read its outputs. Every field is optional: what a card leaves out is detected from
 the model's input/output names and shapes, or taken from the format's published preprocessing
-(each adapter's ``PRESET``). Example, an RTMPose-m card::
+(``sample_configs/pose_formats.yaml``). Example, an RTMPose-m card::
 
     format: simcc            # heatmap | simcc | yolo_pose | movenet | blazepose
     layout: coco17           # a sample_configs/layouts/ name, or a path to a layout YAML

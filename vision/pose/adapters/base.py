@@ -12,10 +12,14 @@ An adapter is preprocess -> (onnxruntime) -> decode:
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from functools import cache
+from typing import ClassVar, Literal
 
 import numpy as np
 
+from common import configio
+from common.configio import Strict
+from common.paths import sample_configs_dir
 from vision.pose.card import DecodeSpec, InputSpec, ModelCard, TensorInfo
 from vision.pose.crop import Box, box_to_input, frame_box, warp
 
@@ -70,15 +74,40 @@ def sigmoid(x: np.ndarray) -> np.ndarray:
     return 1.0 / (1.0 + np.exp(-np.asarray(x, dtype=float)))
 
 
+class FormatPreset(Strict):
+    """One format's entry in ``sample_configs/pose_formats.yaml``."""
+
+    color: Literal["rgb", "bgr"]
+    mean: tuple[float, float, float]
+    std: tuple[float, float, float]
+    resize: Literal["affine", "letterbox"]
+    padding: float
+    pad_value: float
+    refine: Literal["dark", "quadratic", "none"]
+    score_threshold: float
+    nms_iou: float
+    max_people: int
+
+
+class FormatPresets(Strict):
+    formats: dict[str, FormatPreset]
+
+
+@cache
+def format_presets() -> dict[str, FormatPreset]:
+    """The formats' published preprocessing and decoding, from ``pose_formats.yaml``."""
+    return configio.load(FormatPresets, sample_configs_dir() / "pose_formats.yaml").formats
+
+
 class Adapter:
-    """Base of the format adapters. Subclasses set ``format``, ``summary`` (what they accept,
-    for the no-fit error), ``top_down`` and ``PRESET`` (the format's published preprocessing
-    and decoding parameters), and implement ``matches``, ``_setup`` and ``decode``."""
+    """Base of the format adapters. Subclasses set ``format`` (its entry in
+    ``sample_configs/pose_formats.yaml``: the format's published preprocessing and decoding),
+    ``summary`` (what they accept, for the no-fit error) and ``top_down``, and implement
+    ``matches``, ``_setup`` and ``decode``."""
 
     format: ClassVar[str]
     summary: ClassVar[str]
     top_down: ClassVar[bool] = True
-    PRESET: ClassVar[dict]
 
     def __init__(self, inputs: list[TensorInfo], outputs: list[TensorInfo], card: ModelCard):
         self.inputs, self.outputs, self.card = inputs, outputs, card
@@ -91,21 +120,21 @@ class Adapter:
         if None in size:
             raise Mismatch(f"its input {t.name} has a dynamic height or width (give input.size "
                            "[w, h] in the card)")
-        ci, p = card.input, self.PRESET
+        ci, p = card.input, format_presets()[self.format]
         self.input = InputSpec(
             name=t.name, size=(int(size[0]), int(size[1])), layout=layout, dtype=t.dtype,
-            color=ci.color or p["color"], mean=tuple(ci.mean or p["mean"]),
-            std=tuple(ci.std or p["std"]), resize=ci.resize or p["resize"],
-            padding=ci.padding if ci.padding is not None else p["padding"],
-            pad_value=ci.pad_value if ci.pad_value is not None else p["pad_value"])
+            color=ci.color or p.color, mean=tuple(ci.mean or p.mean),
+            std=tuple(ci.std or p.std), resize=ci.resize or p.resize,
+            padding=ci.padding if ci.padding is not None else p.padding,
+            pad_value=ci.pad_value if ci.pad_value is not None else p.pad_value)
         cd = card.decode
         self.decode_spec = DecodeSpec(
-            refine=cd.refine or p.get("refine", "none"),
+            refine=cd.refine or p.refine,
             split_ratio=cd.split_ratio,
             score_threshold=(cd.score_threshold if cd.score_threshold is not None
-                             else p.get("score_threshold", 0.0)),
-            nms_iou=cd.nms_iou if cd.nms_iou is not None else p.get("nms_iou", 0.45),
-            max_people=cd.max_people or p.get("max_people", 1))
+                             else p.score_threshold),
+            nms_iou=cd.nms_iou if cd.nms_iou is not None else p.nms_iou,
+            max_people=cd.max_people or p.max_people)
         self.output_names: list[str] = []
         self.num_keypoints = 0
         self._setup()

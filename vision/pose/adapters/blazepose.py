@@ -12,8 +12,6 @@
 
 from __future__ import annotations
 
-from typing import ClassVar
-
 import numpy as np
 
 from vision.pose.adapters.base import Adapter, Mismatch, RawPose, sigmoid
@@ -37,9 +35,6 @@ class BlazePoseAdapter(Adapter):
     summary = ("blazepose (landmark model): input [1,3,256,256] or [1,256,256,3], outputs "
                "[1,5P] landmarks (x, y, z, visibility, presence) and [1,1] person flag")
     top_down = True
-    PRESET: ClassVar[dict] = {
-        "color": "rgb", "mean": (0.0, 0.0, 0.0), "std": (255.0, 255.0, 255.0),
-        "resize": "affine", "padding": 1.25, "pad_value": 0.0, "score_threshold": 0.5}
 
     @classmethod
     def matches(cls, inputs: list[TensorInfo], outputs: list[TensorInfo]) -> bool:

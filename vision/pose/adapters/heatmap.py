@@ -11,17 +11,12 @@
 
 from __future__ import annotations
 
-from typing import ClassVar
-
 import numpy as np
 
 from vision.pose.adapters.base import Adapter, Mismatch, RawPose
 from vision.pose.adapters.peaks import peaks_2d
 from vision.pose.card import TensorInfo
 from vision.pose.crop import box_to_original, frame_box, to_original
-
-IMAGENET_MEAN = (123.675, 116.28, 103.53)
-IMAGENET_STD = (58.395, 57.12, 57.375)
 
 
 def _heatmap_output(outputs: list[TensorInfo]) -> TensorInfo | None:
@@ -33,9 +28,6 @@ class HeatmapAdapter(Adapter):
     format = "heatmap"
     summary = "heatmap (HRNet, ViTPose): input [N,3,H,W] or [N,H,W,3], output [N,K,H/s,W/s]"
     top_down = True
-    PRESET: ClassVar[dict] = {
-        "color": "rgb", "mean": IMAGENET_MEAN, "std": IMAGENET_STD, "resize": "affine",
-        "padding": 1.25, "pad_value": 0.0, "refine": "dark"}
 
     @classmethod
     def matches(cls, inputs: list[TensorInfo], outputs: list[TensorInfo]) -> bool:

@@ -11,8 +11,6 @@
 
 from __future__ import annotations
 
-from typing import ClassVar
-
 import numpy as np
 
 from vision.pose.adapters.base import Adapter, Mismatch, RawPose
@@ -28,9 +26,6 @@ class MoveNetAdapter(Adapter):
     format = "movenet"
     summary = "movenet: input [1,H,W,3] int32 (H = W = 192 or 256), output [1,1,K,3] (y, x, score)"
     top_down = True
-    PRESET: ClassVar[dict] = {
-        "color": "rgb", "mean": (0.0, 0.0, 0.0), "std": (1.0, 1.0, 1.0),
-        "resize": "letterbox", "padding": 1.25, "pad_value": 0.0}
 
     @classmethod
     def matches(cls, inputs: list[TensorInfo], outputs: list[TensorInfo]) -> bool:

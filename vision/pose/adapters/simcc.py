@@ -10,12 +10,9 @@
 
 from __future__ import annotations
 
-from typing import ClassVar
-
 import numpy as np
 
 from vision.pose.adapters.base import Adapter, Mismatch, RawPose
-from vision.pose.adapters.heatmap import IMAGENET_MEAN, IMAGENET_STD
 from vision.pose.adapters.peaks import peaks_1d
 from vision.pose.card import TensorInfo
 from vision.pose.crop import box_to_original, frame_box, to_original
@@ -36,9 +33,6 @@ class SimccAdapter(Adapter):
     summary = ("simcc (RTMPose): input [N,3,H,W], outputs simcc_x [N,K,W*r] and "
                "simcc_y [N,K,H*r]")
     top_down = True
-    PRESET: ClassVar[dict] = {
-        "color": "rgb", "mean": IMAGENET_MEAN, "std": IMAGENET_STD, "resize": "affine",
-        "padding": 1.25, "pad_value": 0.0, "refine": "dark"}
 
     @classmethod
     def matches(cls, inputs: list[TensorInfo], outputs: list[TensorInfo]) -> bool:

@@ -12,8 +12,6 @@
 
 from __future__ import annotations
 
-from typing import ClassVar
-
 import cv2
 import numpy as np
 
@@ -41,10 +39,6 @@ class YoloPoseAdapter(Adapter):
     format = "yolo_pose"
     summary = "yolo_pose (YOLOv8/v11-pose): input images [1,3,640,640], output0 [1,5+3K,anchors]"
     top_down = False
-    PRESET: ClassVar[dict] = {
-        "color": "rgb", "mean": (0.0, 0.0, 0.0), "std": (255.0, 255.0, 255.0),
-        "resize": "letterbox", "padding": 1.0, "pad_value": 114.0,
-        "score_threshold": 0.25, "nms_iou": 0.45, "max_people": 20}
 
     @classmethod
     def matches(cls, inputs: list[TensorInfo], outputs: list[TensorInfo]) -> bool:
