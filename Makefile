@@ -25,6 +25,7 @@ test: $(STAMP) lint
 bench: $(STAMP)
 	$(PY) bench/fluid.py
 	$(PY) bench/swim.py
+	$(PY) bench/track.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache
