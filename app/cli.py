@@ -193,7 +193,9 @@ def main(argv: list[str] | None = None) -> int:
     """Run the CLI; returns the exit code (0 ok, 2 bad input, 130 interrupted)."""
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
     try:
-        app(args=argv, standalone_mode=False)
+        rc = app(args=argv, standalone_mode=False)
+        if isinstance(rc, int) and rc:  # a command's typer.Exit(code), returned, not raised
+            return rc
     except (StrokelabError, FileNotFoundError) as e:
         typer.echo(f"strokelab: error: {e}", err=True)
         return 2

@@ -79,7 +79,7 @@ class Frame:
 
 
 @contextlib.contextmanager
-def _quiet_opencv():
+def quiet_opencv():
     """OpenCV's warning on a file it cannot open is ours to report: silence it meanwhile."""
     level = cv2.utils.logging.getLogLevel()
     cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_ERROR)
@@ -112,7 +112,7 @@ class VideoReader:
             raise VisionError(f"{path}: no such video file")
         if path.is_dir():
             raise VisionError(f"{path} is a folder; give a video file")
-        with _quiet_opencv():
+        with quiet_opencv():
             cap = cv2.VideoCapture(str(path), cv2.CAP_FFMPEG)
         if not cap.isOpened():
             cap.release()

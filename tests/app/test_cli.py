@@ -107,3 +107,13 @@ def test_simulate_json_has_exactly_the_keys_and_writes_the_trajectory(tmp_path, 
 def test_simulate_bad_input(capsys, args, message):
     assert main(args) == 2
     assert message in capsys.readouterr().err
+
+
+def test_track_on_a_non_video_exits_2_through_main(tmp_path, capsys):
+    text = tmp_path / "notes.mp4"
+    text.write_text("not a video")
+    out = tmp_path / "t.json"
+    assert main(["track", str(text), "--model", str(tmp_path / "m.onnx"), "--out",
+                 str(out)]) == 2
+    assert capsys.readouterr().err.startswith("strokelab: error: ")
+    assert not out.exists()

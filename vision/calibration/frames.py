@@ -11,6 +11,7 @@ import cv2
 import numpy as np
 
 from vision.errors import VisionError
+from vision.video import quiet_opencv
 
 log = logging.getLogger(__name__)
 
@@ -51,7 +52,8 @@ def _folder_frames(folder: Path, count: int) -> Iterator[tuple[str, np.ndarray]]
 
 
 def _video_frames(path: Path, count: int) -> Iterator[tuple[str, np.ndarray]]:
-    cap = cv2.VideoCapture(str(path))
+    with quiet_opencv():  # FFmpeg's and OpenCV's own complaints: the error below says it
+        cap = cv2.VideoCapture(str(path))
     try:
         if not cap.isOpened():
             raise VisionError(f"{path}: not a readable video (give a video file OpenCV can "
