@@ -74,27 +74,6 @@ def time_decode(path: Path, repeats: int) -> tuple[float, float, int]:
     return best_read, best_grab, n
 
 
-def _tiny_heatmap_model(path: Path) -> None:
-    import onnx
-    from onnx import TensorProto, helper
-
-    nodes = [helper.make_node("AveragePool", ["input"], ["pooled"], kernel_shape=[5, 5],
-                              strides=[4, 4], pads=[2, 2, 2, 2], count_include_pad=0),
-             helper.make_node("ReduceSum", ["pooled", "axes"], ["summed"], keepdims=1),
-             helper.make_node("Sigmoid", ["summed"], ["map"]),
-             helper.make_node("Expand", ["map", "shape"], ["heatmaps"])]
-    inits = [helper.make_tensor("axes", TensorProto.INT64, [1], [1]),
-             helper.make_tensor("shape", TensorProto.INT64, [4], [1, 17, 64, 48])]
-    graph = helper.make_graph(
-        nodes, "bench_heatmap",
-        [helper.make_tensor_value_info("input", TensorProto.FLOAT, [1, 3, 256, 192])],
-        [helper.make_tensor_value_info("heatmaps", TensorProto.FLOAT, [1, 17, 64, 48])],
-        initializer=inits)
-    m = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 17)])
-    m.ir_version = 8
-    onnx.save(m, path)
-
-
 def time_pose(path: Path, folder: Path) -> dict[str, float] | None:
     """Median preprocess and decode milliseconds of the heatmap adapter on the clip's frames."""
     try:
@@ -102,7 +81,11 @@ def time_pose(path: Path, folder: Path) -> dict[str, float] | None:
     except ImportError:
         return None
     model_path = folder / "bench_heatmap.onnx"
-    _tiny_heatmap_model(model_path)
+    import onnx
+
+    from vision.pose.synthetic import brightness_heatmap_model
+
+    onnx.save(brightness_heatmap_model((192, 256), name="bench_heatmap"), model_path)
     model = load_model(model_path)
     pre, dec, infer = [], [], []
     box = (150.0, 380.0, 950.0, 700.0)

@@ -17,6 +17,7 @@ import pydantic
 import yaml
 
 from common.errors import ConfigError
+from common.files import read_text
 
 Loc = tuple[str | int, ...]
 M = TypeVar("M", bound=pydantic.BaseModel)
@@ -66,12 +67,7 @@ def _dotted(loc: Loc) -> str:
 def read_yaml(path: Path) -> tuple[Any, Source]:
     """Parse a YAML file; return its data and a :class:`Source` mapping paths to lines."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: no such config file") from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise ConfigError(f"{path}: cannot read config file: {e}") from None
+    text = read_text(path, "config file", ConfigError)
     loader = yaml.SafeLoader(text)
     try:
         node = loader.get_single_node()

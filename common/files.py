@@ -37,3 +37,15 @@ def atomic_write_text(path: Path, text: str) -> Path:
     with atomic_path(path) as tmp:
         tmp.write_text(text, encoding="utf-8")
     return Path(path)
+
+
+def read_text(path: Path, what: str, error: type[Exception]) -> str:
+    """The UTF-8 text of ``path``; a missing or unreadable file raises ``error`` with a message
+    naming the file and ``what`` it should be ("config file", "track file")."""
+    path = Path(path)
+    try:
+        return path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise error(f"{path}: no such {what}") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise error(f"{path}: cannot read the {what}: {e}") from None

@@ -45,7 +45,7 @@ from pydantic import Field
 
 from common import configio
 from common.configio import Strict
-from common.files import atomic_write_text
+from common.files import atomic_write_text, read_text
 from common.paths import sample_configs_dir
 from vision.errors import VisionError
 from vision.smoothing import butterworth
@@ -207,12 +207,7 @@ class Track2D:
     def load(cls, path: Path) -> Track2D:
         """Read a track JSON written by :meth:`save`."""
         path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise VisionError(f"{path}: no such track file") from None
-        except (OSError, UnicodeDecodeError) as e:
-            raise VisionError(f"{path}: cannot read the track file: {e}") from None
+        text = read_text(path, "track file", VisionError)
         try:
             data = json.loads(text)
         except json.JSONDecodeError as e:

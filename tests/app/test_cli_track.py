@@ -12,10 +12,10 @@ import numpy as np
 import onnx
 import pytest
 import typer
-from onnx import TensorProto, helper
 from typer.testing import CliRunner
 
 from app.cli_track import SUMMARY_KEYS, track
+from vision.pose.synthetic import brightness_heatmap_model
 from vision.tracking import Track2D
 from vision.video import write_video
 
@@ -39,37 +39,9 @@ def files(tmp_path_factory):
     video = d / "disc.mp4"
     write_video(video, frames, FPS)
     model = d / "tiny_heatmap.onnx"
-    onnx.save(_heatmap_model(), model)
+    onnx.save(brightness_heatmap_model((48, 64), gain=0.6, bias=-1.0, name="tiny_heatmap"),
+              model)
     return d, video, model
-
-
-def _heatmap_model() -> onnx.ModelProto:
-    """input [1,3,64,48] -> heatmaps [1,17,16,12] (stride 4): sigmoid of the pooled channel sum,
-    the same map for the 17 COCO keypoints."""
-    nodes = [
-        # the 5x5 window of map cell (i, j) is centred on input pixel (4i, 4j): the heatmap
-        # convention that the adapter undoes (x_in = 4 x_map)
-        helper.make_node("AveragePool", ["input"], ["pooled"], kernel_shape=[5, 5],
-                         strides=[4, 4], pads=[2, 2, 2, 2], count_include_pad=0),
-        helper.make_node("ReduceSum", ["pooled", "axes"], ["summed"], keepdims=1),
-        helper.make_node("Mul", ["summed", "gain"], ["scaled"]),
-        helper.make_node("Add", ["scaled", "bias"], ["logit"]),
-        helper.make_node("Sigmoid", ["logit"], ["map"]),
-        helper.make_node("Expand", ["map", "shape"], ["heatmaps"]),
-    ]
-    inits = [helper.make_tensor("axes", TensorProto.INT64, [1], [1]),
-             helper.make_tensor("gain", TensorProto.FLOAT, [], [0.6]),
-             helper.make_tensor("bias", TensorProto.FLOAT, [], [-1.0]),
-             helper.make_tensor("shape", TensorProto.INT64, [4], [1, 17, 16, 12])]
-    graph = helper.make_graph(
-        nodes, "tiny_heatmap",
-        [helper.make_tensor_value_info("input", TensorProto.FLOAT, [1, 3, 64, 48])],
-        [helper.make_tensor_value_info("heatmaps", TensorProto.FLOAT, [1, 17, 16, 12])],
-        initializer=inits)
-    m = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 17)])
-    m.ir_version = 8
-    onnx.checker.check_model(m)
-    return m
 
 
 @pytest.fixture
