@@ -44,6 +44,11 @@ class RawPose:
     score: float
 
 
+def one_image_input(inputs: list[TensorInfo]) -> bool:
+    """A single rank-4 input: what every format's image tensor looks like."""
+    return len(inputs) == 1 and len(inputs[0].shape) == 4
+
+
 def image_input(inputs: list[TensorInfo], name: str | None) -> TensorInfo:
     """The image input: the one called ``name``, or the only input."""
     if name is not None:

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from vision.pose.adapters.base import Adapter, Mismatch, RawPose, sigmoid
+from vision.pose.adapters.base import Adapter, Mismatch, RawPose, one_image_input, sigmoid
 from vision.pose.card import TensorInfo
 from vision.pose.crop import box_to_original, frame_box, to_original
 
@@ -38,7 +38,7 @@ class BlazePoseAdapter(Adapter):
 
     @classmethod
     def matches(cls, inputs: list[TensorInfo], outputs: list[TensorInfo]) -> bool:
-        return (len(inputs) == 1 and len(inputs[0].shape) == 4 and _landmarks(outputs) is not None
+        return (one_image_input(inputs) and _landmarks(outputs) is not None
                 and _flag(outputs) is not None)
 
     def _setup(self) -> None:

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from vision.pose.adapters.base import Adapter, Mismatch, RawPose
+from vision.pose.adapters.base import Adapter, Mismatch, RawPose, one_image_input
 from vision.pose.adapters.peaks import peaks_2d
 from vision.pose.card import TensorInfo
 from vision.pose.crop import box_to_original, frame_box, to_original
@@ -31,7 +31,7 @@ class HeatmapAdapter(Adapter):
 
     @classmethod
     def matches(cls, inputs: list[TensorInfo], outputs: list[TensorInfo]) -> bool:
-        if len(inputs) != 1 or len(outputs) != 1 or len(inputs[0].shape) != 4:
+        if not one_image_input(inputs) or len(outputs) != 1:
             return False
         i, o = inputs[0], outputs[0]
         if len(o.shape) != 4 or not (o.dim(1) and o.dim(1) > 1):

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from vision.pose.adapters.base import Adapter, Mismatch, RawPose
+from vision.pose.adapters.base import Adapter, Mismatch, RawPose, one_image_input
 from vision.pose.adapters.peaks import peaks_1d
 from vision.pose.card import TensorInfo
 from vision.pose.crop import box_to_original, frame_box, to_original
@@ -36,7 +36,7 @@ class SimccAdapter(Adapter):
 
     @classmethod
     def matches(cls, inputs: list[TensorInfo], outputs: list[TensorInfo]) -> bool:
-        if len(inputs) != 1 or len(inputs[0].shape) != 4:
+        if not one_image_input(inputs):
             return False
         xy = _xy_outputs(outputs)
         if xy is None or len(outputs) != 2:

@@ -15,7 +15,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from vision.pose.adapters.base import Adapter, Mismatch, RawPose
+from vision.pose.adapters.base import Adapter, Mismatch, RawPose, one_image_input
 from vision.pose.card import TensorInfo
 from vision.pose.crop import box_to_original, to_original
 
@@ -42,7 +42,7 @@ class YoloPoseAdapter(Adapter):
 
     @classmethod
     def matches(cls, inputs: list[TensorInfo], outputs: list[TensorInfo]) -> bool:
-        return (len(inputs) == 1 and len(inputs[0].shape) == 4 and len(outputs) == 1
+        return (one_image_input(inputs) and len(outputs) == 1
                 and _channels_axis(outputs[0]) is not None)
 
     def _setup(self) -> None:
