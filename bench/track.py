@@ -3,12 +3,12 @@
 Stages, each timed per frame:
 
 - ``decode``: reading a generated 1920x1080 H.264 MP4 (written by vision.video: moving shapes on
-  a textured background) with vision.video's reader;
+  a textured background) with vision.video's reader, frames kept in the decoder's YUV 4:2:0;
 - ``pose preprocess`` and ``pose decode``: a pose adapter's own work around onnxruntime (the
-  affine crop, normalisation and layout of the input; the heatmap peak search and the mapping
-  back to the frame), read from ``PoseModel.timings_ms`` with a tiny heatmap ONNX model built
-  with onnx.helper (input 256x192, 17 maps of 64x48) whose inference is excluded; skipped when
-  vision.pose is not installed;
+  affine crop of the YUV planes and its conversion to BGR, normalisation and layout of the
+  input; the heatmap peak search and the mapping back to the frame), read from
+  ``PoseModel.timings_ms`` with a tiny heatmap ONNX model built with onnx.helper (input
+  256x192, 17 maps of 64x48) whose inference is excluded;
 - ``tracking``: selection among two people, swap repair, gap filling and Butterworth smoothing
   (vision.tracking.build_track) of noisy synthetic 18-keypoint detections.
 
@@ -30,9 +30,12 @@ from pathlib import Path
 
 import cv2
 import numpy as np
+import onnx
 
 from common.files import atomic_write_text
 from vision.keypoints import SKELETON
+from vision.pose import load_model
+from vision.pose.synthetic import brightness_heatmap_model
 from vision.tracking import TrackingConfig, build_track
 from vision.video import open_video, write_video
 
@@ -55,42 +58,41 @@ def make_video(path: Path, frames: int) -> None:
     write_video(path, (frame(i) for i in range(frames)), FPS)
 
 
-def time_decode(path: Path, repeats: int) -> tuple[float, float, int]:
-    """Best of ``repeats``: milliseconds per frame to read the clip with vision.video (decode and
-    conversion to BGR), and to decode it alone (``cv2.VideoCapture.grab``); its frame count."""
-    best_read = best_grab = np.inf
+def time_decode(path: Path, repeats: int) -> dict[str, float]:
+    """Best of ``repeats``, milliseconds per frame: reading the clip with vision.video (frames
+    kept in YUV), the same plus converting every whole frame to BGR (``frame.image``, which the
+    pipeline does not need), and OpenCV's ``VideoCapture.read`` (decode and BGR) for reference;
+    and the frame count."""
+    best = {"read": np.inf, "read_bgr": np.inf, "opencv_read_bgr": np.inf}
     n = 0
     for _ in range(repeats):
         t0 = time.perf_counter()
         n = sum(1 for _ in open_video(path))
-        best_read = min(best_read, 1e3 * (time.perf_counter() - t0) / n)
+        best["read"] = min(best["read"], 1e3 * (time.perf_counter() - t0) / n)
+        t0 = time.perf_counter()
+        for f in open_video(path):
+            f.image  # noqa: B018 (the conversion is the point)
+        best["read_bgr"] = min(best["read_bgr"], 1e3 * (time.perf_counter() - t0) / n)
         cap = cv2.VideoCapture(str(path), cv2.CAP_FFMPEG)
         t0 = time.perf_counter()
-        grabbed = 0
-        while cap.grab():
-            grabbed += 1
-        best_grab = min(best_grab, 1e3 * (time.perf_counter() - t0) / max(grabbed, 1))
+        got = 0
+        while cap.read()[0]:
+            got += 1
+        best["opencv_read_bgr"] = min(best["opencv_read_bgr"],
+                                      1e3 * (time.perf_counter() - t0) / max(got, 1))
         cap.release()
-    return best_read, best_grab, n
+    return {**best, "frames": n}
 
 
-def time_pose(path: Path, folder: Path) -> dict[str, float] | None:
+def time_pose(path: Path, folder: Path) -> dict[str, float]:
     """Median preprocess and decode milliseconds of the heatmap adapter on the clip's frames."""
-    try:
-        from vision.pose import load_model
-    except ImportError:
-        return None
     model_path = folder / "bench_heatmap.onnx"
-    import onnx
-
-    from vision.pose.synthetic import brightness_heatmap_model
-
     onnx.save(brightness_heatmap_model((192, 256), name="bench_heatmap"), model_path)
     model = load_model(model_path)
     pre, dec, infer = [], [], []
     box = (150.0, 380.0, 950.0, 700.0)
     for f in open_video(path):
-        model(f.image, box=box)
+        model(f, box=box)  # the frame itself: the adapter warps its YUV planes
         pre.append(model.timings_ms["preprocess"])
         dec.append(model.timings_ms["decode"])
         infer.append(model.timings_ms["infer"])
@@ -141,13 +143,13 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="strokelab_bench_") as d:
         clip = Path(d) / "clip_1080p.mp4"
         make_video(clip, args.frames)
-        decode_ms, grab_ms, n = time_decode(clip, args.repeats)
+        decode = time_decode(clip, args.repeats)
         pose = time_pose(clip, Path(d))
+    n = decode["frames"]
     track_ms = time_tracking(args.track_frames)
-    stages = {"decode": decode_ms}
-    if pose is not None:
-        stages["pose preprocess"] = pose["preprocess"]
-        stages["pose decode"] = pose["decode"]
+    stages = {"decode": decode["read"]}
+    stages["pose preprocess"] = pose["preprocess"]
+    stages["pose decode"] = pose["decode"]
     stages["tracking"] = track_ms
     total = sum(stages.values())
     print(f"strokelab track bench: ms per {W}x{H} frame, model inference excluded "
@@ -157,20 +159,20 @@ def main() -> None:
         print(f"{k:18} {v:8.3f}")
     print(f"{'total':18} {total:8.3f}   target <= {TARGET_MS:g} ms: "
           f"{'met' if total <= TARGET_MS else 'NOT met'}")
-    print(f"(of decode, H.264 alone: {grab_ms:.3f} ms; the rest is the conversion to BGR)")
-    if pose is None:
-        print("(vision.pose not available: the adapters' preprocess and decode are not counted)")
-    else:
-        print(f"(the tiny model's own inference, not counted: {pose['infer_tiny_model']:.3f} ms)")
+    print(f"(for reference, not counted: decode and whole-frame BGR {decode['read_bgr']:.3f} ms; "
+          f"OpenCV's VideoCapture.read {decode['opencv_read_bgr']:.3f} ms)")
+    print(f"(the tiny model's own inference, not counted: {pose['infer_tiny_model']:.3f} ms)")
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     atomic_write_text(RESULTS, json.dumps({
         "command": f"python bench/track.py --frames {args.frames} "
                    f"--track-frames {args.track_frames}",
         "machine": platform.machine(), "cpus": os.cpu_count(), "frame_size": [W, H],
-        "ms_per_frame": stages, "h264_decode_alone_ms": grab_ms, "total_ms_per_frame": total,
+        "ms_per_frame": stages, "total_ms_per_frame": total,
+        "reference_ms_per_frame": {"decode_and_whole_frame_bgr": decode["read_bgr"],
+                                   "opencv_videocapture_read": decode["opencv_read_bgr"]},
         "target_ms": TARGET_MS,
         "target_met": total <= TARGET_MS,
-        "tiny_model_infer_ms": pose["infer_tiny_model"] if pose else None}, indent=2) + "\n")
+        "tiny_model_infer_ms": pose["infer_tiny_model"]}, indent=2) + "\n")
     print(f"wrote {RESULTS}")
 
 

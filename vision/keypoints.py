@@ -92,31 +92,35 @@ class Layout(Strict):
                               f"{f' (+{self.auxiliary} auxiliary)' if self.auxiliary else ''}, "
                               f"the model gives {keypoints.shape[0]}; name the right layout in "
                               "the model card")
-        out = np.full((len(SKELETON), 2), np.nan)
-        out_scores = np.zeros(len(SKELETON))
-        for j, idx in enumerate(_indices(self)):
-            if idx is None:
-                continue
-            out[j] = keypoints[idx].mean(axis=0)
-            out_scores[j] = scores[idx].mean()
+        idx, weight, absent = _gather(self)
+        # Each skeleton point: the mean of its sources, as a weighted sum over m slots (unused
+        # slots repeat the first source with weight 0, so one source is copied exactly).
+        out = np.einsum("jm,jmc->jc", weight, keypoints[idx])  # [18,2]
+        out_scores = (weight * scores[idx]).sum(axis=1)
+        out[absent] = np.nan
+        out_scores[absent] = 0.0
         return out, out_scores
 
 
 @cache
-def _indices_cached(name: str, keypoints: tuple[str, ...], skeleton: tuple) -> tuple:
+def _gather_cached(keypoints: tuple[str, ...], skeleton: tuple
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For each skeleton point, its source indices in the model's layout ``idx [18,m]``, their
+    weights ``weight [18,m]`` (1/n for n sources, 0 for padding) and ``absent [18]`` bool."""
     pos = {k: i for i, k in enumerate(keypoints)}
     src = dict(skeleton)
-    out = []
-    for n in SKELETON:
-        s = src[n]
-        out.append(None if s is None else np.array([pos[p] for p in ([s] if isinstance(s, str)
-                                                                       else s)]))
-    return tuple(out)
+    parts = [[] if src[n] is None else [pos[p] for p in ([src[n]] if isinstance(src[n], str)
+                                                          else src[n])] for n in SKELETON]
+    m = max(len(p) for p in parts)
+    idx = np.array([p + [p[0] if p else 0] * (m - len(p)) for p in parts], dtype=np.intp)
+    weight = np.array([[1.0 / len(p)] * len(p) + [0.0] * (m - len(p)) if p else [0.0] * m
+                       for p in parts])
+    return idx, weight, np.array([not p for p in parts])
 
 
-def _indices(layout: Layout) -> tuple:
+def _gather(layout: Layout) -> tuple[np.ndarray, np.ndarray]:
     sk = tuple((k, v if not isinstance(v, list) else tuple(v)) for k, v in layout.skeleton.items())
-    return _indices_cached(layout.name, tuple(layout.keypoints), sk)
+    return _gather_cached(tuple(layout.keypoints), sk)
 
 
 def layouts_dir() -> Path:

@@ -1,11 +1,21 @@
-"""Video in and out: read any file OpenCV can decode, frame by frame with timestamps; write
+"""Video in and out: read any video file FFmpeg decodes, frame by frame with timestamps; write
 browser-playable H.264 MP4; check what an MP4 file holds.
 
-Reading (:func:`open_video`) uses ``cv2.VideoCapture`` (its FFmpeg backend). Each frame comes
-with its index and its time in seconds: the decoder's presentation time
-(``CAP_PROP_POS_MSEC``) while that increases, ``index / fps`` otherwise. A file that does not
-open, declares no frames, or ends before the frame count its header declares (a truncated or
-damaged file) raises :class:`~vision.errors.VisionError` saying so.
+Reading (:func:`open_video`) decodes with PyAV (FFmpeg's libraries, shipped in its wheel), on
+all cores (``thread_type = "AUTO"``). A decoded frame stays in the decoder's pixel format until
+someone looks at it: most camera and phone footage is 4:2:0 YUV (``yuv420p``), and converting a
+whole 1080p frame to BGR costs as much as decoding it, while a pose model needs only a small
+crop. So :class:`Frame` keeps the three planes, converts the whole frame on first use of
+``frame.image``, and :meth:`Frame.warp` warps the planes to a model's input and converts only
+that (the same BT.601 conversion OpenCV applies, so both paths agree to rounding). Other pixel
+formats (full-range ``yuvj420p`` MJPEG, 4:2:2, RGB, grey) and rotated phone videos are converted
+to BGR as they are decoded.
+
+Each frame comes with its index and its time in seconds: the presentation time while that
+increases, ``index / fps`` otherwise. Display rotation in the file's metadata (phones) is
+applied, as players do. A file that does not open, has no video stream, decodes no frame, or
+ends before the frame count its header declares (a truncated or damaged file) raises
+:class:`~vision.errors.VisionError` saying so.
 
 Writing (:class:`Mp4Writer`, :func:`write_video`) pipes BGR frames to the ffmpeg binary that
 imageio-ffmpeg ships: libx264, ``yuv420p`` (the pixel format browsers play), ``-movflags
@@ -23,16 +33,17 @@ from __future__ import annotations
 
 import contextlib
 import logging
-import os
 import queue
 import re
 import struct
 import subprocess
 import threading
 from collections.abc import Iterable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cache, cached_property
 from pathlib import Path
 
+import av
 import cv2
 import numpy as np
 
@@ -41,41 +52,104 @@ from vision.errors import VisionError
 
 log = logging.getLogger(__name__)
 
-# FFmpeg's own messages about a damaged stream would reach the terminal beside our error; its
-# log level is read once, when OpenCV first opens a file.
-os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")  # AV_LOG_QUIET
-
 #: A truncated file may still decode a frame or two fewer than declared by rounding of the
 #: container's duration; fewer than this fraction of the declared frames is an error.
 TRUNCATION_TOLERANCE = 0.02
 
+#: Display rotation (degrees counter-clockwise, as FFmpeg's display matrix says) -> cv2.rotate.
+_ROTATE = {90: cv2.ROTATE_90_COUNTERCLOCKWISE, 180: cv2.ROTATE_180,
+           270: cv2.ROTATE_90_CLOCKWISE}
+
 
 @dataclass(frozen=True)
 class VideoInfo:
-    """What a video file declares: ``size`` (width, height) px, ``fps`` frames per second,
-    ``frame_count`` frames (from the container, 0 when it does not say; :class:`VideoReader`
-    checks it while reading), ``duration_s`` = frame_count / fps, ``fourcc`` the codec tag
-    OpenCV reports."""
+    """What a video file declares: ``size`` (width, height) px as displayed (after any rotation),
+    ``fps`` frames per second, ``frame_count`` frames (from the container, 0 when it does not
+    say; :class:`VideoReader` checks it while reading), ``duration_s`` = frame_count / fps,
+    ``fourcc`` the codec tag (``avc1``, ``MJPG``; else FFmpeg's codec name), ``rotation_deg``
+    the display rotation applied to every frame (counter-clockwise)."""
 
     path: str
     size: tuple[int, int]
     fps: float
     frame_count: int
     fourcc: str
+    rotation_deg: int = 0
 
     @property
     def duration_s(self) -> float | None:
         return self.frame_count / self.fps if self.frame_count else None
 
 
-@dataclass(frozen=True)
+#: BT.601 limited-range YUV -> BGR as ``cv2.transform`` takes it ([3,4]: rows B, G, R over
+#: (Y, U, V, 1)); the coefficients of OpenCV's ``COLOR_YUV2BGR_I420`` (ITU-R BT.601: luma
+#: 16..235, chroma 16..240 about 128), so the two conversions agree to one level.
+_YUV_TO_BGR = np.array([
+    [1.164, 2.018, 0.0, -1.164 * 16 - 2.018 * 128],
+    [1.164, -0.391, -0.813, -1.164 * 16 + (0.391 + 0.813) * 128],
+    [1.164, 0.0, 1.596, -1.164 * 16 - 1.596 * 128]], dtype=np.float32)
+
+#: Chroma sample c of a 4:2:0 plane sits at luma 2c + 0.5 on both axes (the centre of the 2x2
+#: block it covers, as OpenCV's conversion and our writer's swscale take it): [3,3] homogeneous.
+_CHROMA_TO_LUMA = np.array([[2.0, 0, 0.5], [0, 2.0, 0.5], [0, 0, 1]])
+
+
+@cache
+def _yuv_of_grey(value: float) -> tuple[float, float, float]:
+    """The (Y, U, V) that :data:`_YUV_TO_BGR` turns into BGR grey ``value``."""
+    return 16 + float(np.clip(value, 0, 255)) / 1.164, 128.0, 128.0
+
+
+@dataclass(frozen=True, eq=False)
 class Frame:
-    """One decoded frame: ``index`` from 0, ``t_s`` its time in seconds, ``image`` [H,W,3]
-    uint8 BGR."""
+    """One decoded frame: ``index`` from 0, ``t_s`` its time in seconds, ``size`` (w, h) px;
+    ``image`` [H,W,3] uint8 BGR (converted on first use), :meth:`warp` a view of it through an
+    affine map without converting the whole frame.
+
+    Made by :class:`VideoReader` from either ``yuv`` (the decoder's Y [H,W], U [H/2,W/2] and
+    V [H/2,W/2] uint8 planes, read in place) or ``bgr`` [H,W,3] uint8."""
 
     index: int
     t_s: float
-    image: np.ndarray
+    yuv: tuple[np.ndarray, np.ndarray, np.ndarray] | None = field(default=None, repr=False)
+    bgr: np.ndarray | None = field(default=None, repr=False)
+
+    def __post_init__(self):
+        if (self.yuv is None) == (self.bgr is None):
+            raise ValueError("a Frame holds exactly one of yuv and bgr")
+
+    @property
+    def size(self) -> tuple[int, int]:
+        shape = self.bgr.shape if self.bgr is not None else self.yuv[0].shape
+        return shape[1], shape[0]
+
+    @cached_property
+    def image(self) -> np.ndarray:
+        """The whole frame [H,W,3] uint8 BGR."""
+        if self.bgr is not None:
+            return self.bgr
+        Y, U, V = self.yuv
+        i420 = np.concatenate([Y.ravel(), U.ravel(), V.ravel()]).reshape(-1, Y.shape[1])
+        return cv2.cvtColor(i420, cv2.COLOR_YUV2BGR_I420)
+
+    def warp(self, A: np.ndarray, size: tuple[int, int], pad_value: float) -> np.ndarray:
+        """The frame seen through the affine ``A [2,3]`` (frame px -> output px, OpenCV pixel
+        centres) as a ``size`` (w, h) image [h,w,3] uint8 BGR; bilinear, grey ``pad_value``
+        outside the frame. A 4:2:0 frame's planes are warped and only the output converted:
+        the pixels of warping ``image``, with chroma interpolated rather than repeated over
+        2x2 blocks."""
+        w_out, h_out = (int(v) for v in size)
+        if self.yuv is None or "image" in self.__dict__:
+            return cv2.warpAffine(self.image, A, (w_out, h_out), flags=cv2.INTER_LINEAR,
+                                  borderMode=cv2.BORDER_CONSTANT, borderValue=(pad_value,) * 3)
+        # Each plane straight to the output size (chroma upsampled bilinearly on the way),
+        # then one affine colour map per output pixel.
+        pad = _yuv_of_grey(pad_value)
+        Ac = np.asarray(A, float) @ _CHROMA_TO_LUMA
+        warped = [cv2.warpAffine(plane, M, (w_out, h_out), flags=cv2.INTER_LINEAR,
+                                 borderMode=cv2.BORDER_CONSTANT, borderValue=value)
+                  for plane, M, value in zip(self.yuv, (A, Ac, Ac), pad, strict=True)]
+        return cv2.transform(cv2.merge(warped), _YUV_TO_BGR)
 
 
 @contextlib.contextmanager
@@ -89,10 +163,15 @@ def quiet_opencv():
         cv2.utils.logging.setLogLevel(level)
 
 
-def _fourcc(cap: cv2.VideoCapture) -> str:
-    code = int(cap.get(cv2.CAP_PROP_FOURCC))
-    text = "".join(chr((code >> (8 * i)) & 0xFF) for i in range(4))
-    return text if text.isprintable() and text.strip() else f"0x{code:08x}"
+def _not_a_video(path: Path) -> VisionError:
+    return VisionError(f"{path}: cannot read this file as a video (not a video, or damaged or "
+                       f"truncated so that its header is missing); give a video file that a "
+                       f"player opens, such as .mp4, .mov or .avi")
+
+
+def _fourcc(stream) -> str:
+    tag = stream.codec_context.codec_tag or ""
+    return tag if tag.isprintable() and tag.strip() else stream.codec_context.name
 
 
 class VideoReader:
@@ -100,9 +179,10 @@ class VideoReader:
     :meth:`read_all`. Close it (or use ``with``) to release the decoder. ``prefetch`` frames are
     decoded ahead in a thread (0: none).
 
-    Raises :class:`VisionError` on open when the file is missing, is not a video, or declares no
-    frame rate; and while iterating when no frame decodes, or the stream ends (or a frame fails
-    to decode) before ``info.frame_count`` frames less :data:`TRUNCATION_TOLERANCE`.
+    Raises :class:`VisionError` on open when the file is missing, is not a video, has no video
+    stream, declares no frame rate or decodes no first frame; and while iterating when the
+    stream ends (or fails to decode) before ``info.frame_count`` frames less
+    :data:`TRUNCATION_TOLERANCE`.
     """
 
     def __init__(self, path: Path, prefetch: int = 0):
@@ -112,28 +192,52 @@ class VideoReader:
             raise VisionError(f"{path}: no such video file")
         if path.is_dir():
             raise VisionError(f"{path} is a folder; give a video file")
-        with quiet_opencv():
-            cap = cv2.VideoCapture(str(path), cv2.CAP_FFMPEG)
-        if not cap.isOpened():
-            cap.release()
-            raise VisionError(f"{path}: cannot read this file as a video (not a video, or "
-                              f"damaged or truncated so that its header is missing); give a "
-                              f"video file that a player opens, such as .mp4, .mov or .avi")
-        fps = float(cap.get(cv2.CAP_PROP_FPS))
-        count = cap.get(cv2.CAP_PROP_FRAME_COUNT)
-        count = round(count) if np.isfinite(count) and count > 0 else 0
-        if count == 0:  # a raw stream (.h264) or a container without an index
-            log.info("%s: the video does not say how many frames it has", path)
-        w = int(cap.get(cv2.CAP_PROP_FRAME_WIDTH))
-        h = int(cap.get(cv2.CAP_PROP_FRAME_HEIGHT))
-        if not (np.isfinite(fps) and fps > 0) or w <= 0 or h <= 0:
-            cap.release()
-            raise VisionError(f"{path}: the video declares {fps:g} fps, {w}x{h} px; it is "
-                              f"damaged or not a video file")
-        self.info = VideoInfo(str(path), (w, h), fps, count, _fourcc(cap))
-        self._cap: cv2.VideoCapture | None = cap
-        self._source: Iterator[tuple[np.ndarray, float]] | None = None
+        try:
+            container = av.open(str(path))
+        except (av.FFmpegError, UnicodeDecodeError):
+            raise _not_a_video(path) from None
+        self._container = container
+        try:
+            if not container.streams.video:
+                if container.streams.audio:
+                    raise VisionError(f"{path}: this file holds only audio, no video stream; "
+                                      f"give a video file")
+                raise _not_a_video(path)  # a header cut short, or not a media file
+            stream = container.streams.video[0]
+            stream.thread_type = "AUTO"  # frame and slice threads, all cores
+            self._stream = stream
+            rate = stream.average_rate or stream.guessed_rate or stream.base_rate
+            fps = float(rate) if rate else 0.0
+            count = int(stream.frames or 0)
+            if count == 0:  # a raw stream (.h264) or a container without an index
+                log.info("%s: the video does not say how many frames it has", path)
+            # The first frame tells the size as displayed (phones store a rotation). A file
+            # that declares frames but decodes none is truncated: iterating it says so.
+            self._packets = container.decode(stream)
+            first = self._next_raw()
+            if first is None and count == 0:
+                raise VisionError(f"{path}: no frame of this video can be decoded; the file "
+                                  f"is damaged or truncated (copy or export it again)")
+            rotation = round(first.rotation or 0) % 360 if first is not None else 0
+            if rotation not in (0, *_ROTATE):
+                log.warning("%s: display rotation %d degrees is not a multiple of 90; ignored",
+                            path, rotation)
+                rotation = 0
+            cc = stream.codec_context
+            w, h = (first.width, first.height) if first is not None else (cc.width, cc.height)
+            if rotation in (90, 270):
+                w, h = h, w
+            if not (np.isfinite(fps) and fps > 0) or w <= 0 or h <= 0:
+                raise VisionError(f"{path}: the video declares {fps:g} fps, {w}x{h} px; it is "
+                                  f"damaged or not a video file")
+        except BaseException:
+            container.close()
+            raise
+        self.info = VideoInfo(str(path), (w, h), fps, count, _fourcc(stream), rotation)
+        self._first = first
+        self._source: Iterator[tuple[dict[str, np.ndarray], float | None]] | None = None
         self._started = False
+        self._closed = False
 
     def __enter__(self) -> VideoReader:
         return self
@@ -145,29 +249,52 @@ class VideoReader:
         source, self._source = self._source, None
         if source is not None:
             source.close()  # stops and joins a prefetch thread before the decoder goes
-        if self._cap is not None:
-            self._cap.release()
-            self._cap = None
+        if not self._closed:
+            self._closed = True
+            self._first = None
+            self._container.close()
 
     def __iter__(self) -> Iterator[Frame]:
-        if self._started or self._cap is None:
+        if self._started or self._closed:
             raise VisionError(f"{self.info.path}: a VideoReader is read once; open the video "
                               f"again to read it again")
         self._started = True
         return self._frames()
 
-    def _decoded(self) -> Iterator[tuple[np.ndarray, float]]:
-        """(image, decoder time in ms) until the stream ends."""
-        cap = self._cap
-        assert cap is not None
-        while True:
-            ok, image = cap.read()
-            if not ok or image is None:
-                return
-            yield image, float(cap.get(cv2.CAP_PROP_POS_MSEC))
+    def _next_raw(self) -> av.VideoFrame | None:
+        """The decoder's next frame; None at the end of the stream or at undecodable data."""
+        try:
+            return next(self._packets)
+        except StopIteration:
+            return None
+        except av.FFmpegError as e:
+            log.debug("%s: decoding stops: %s", self._container.name, e)
+            return None
 
-    def _prefetched(self) -> Iterator[tuple[np.ndarray, float]]:
-        """:meth:`_decoded` run ahead in a thread (OpenCV decodes without holding the GIL)."""
+    def _pixels(self, raw: av.VideoFrame) -> dict[str, np.ndarray]:
+        """A decoded frame's pixels for :class:`Frame`: 4:2:0 planes kept (``yuv``), anything
+        else (or a rotated video) converted to ``bgr`` now."""
+        rotation = self.info.rotation_deg
+        if (raw.format.name == "yuv420p" and rotation == 0
+                and raw.width % 2 == 0 and raw.height % 2 == 0):
+            # Views of the decoder's buffers (kept alive by the arrays), rows padded to
+            # line_size: no copy.
+            return {"yuv": tuple(np.frombuffer(p, np.uint8).reshape(p.height, p.line_size)
+                                 [:, :p.width] for p in raw.planes)}
+        bgr = raw.to_ndarray(format="bgr24")
+        if rotation:
+            bgr = cv2.rotate(bgr, _ROTATE[rotation])
+        return {"bgr": np.ascontiguousarray(bgr)}
+
+    def _decoded(self) -> Iterator[tuple[dict[str, np.ndarray], float | None]]:
+        """(pixels, presentation time in s or None) until the stream ends."""
+        raw, self._first = self._first, None
+        while raw is not None:
+            yield self._pixels(raw), raw.time
+            raw = self._next_raw()
+
+    def _prefetched(self) -> Iterator[tuple[dict[str, np.ndarray], float | None]]:
+        """:meth:`_decoded` run ahead in a thread (FFmpeg decodes without holding the GIL)."""
         q: queue.Queue = queue.Queue(maxsize=self._prefetch)
         stop = threading.Event()
         end = object()
@@ -211,25 +338,19 @@ class VideoReader:
         index = 0
         self._source = self._prefetched() if self._prefetch else self._decoded()
         try:
-            for image, t_ms in self._source:
-                t = t_ms / 1000.0
-                if use_pts and not (np.isfinite(t) and t > last_t):
+            for pixels, t in self._source:
+                if use_pts and not (t is not None and np.isfinite(t) and t > last_t):
                     if index > 0:
-                        log.debug("%s: decoder times stop increasing at frame %d; using "
+                        log.debug("%s: presentation times stop increasing at frame %d; using "
                                   "index / fps", info.path, index)
                     use_pts = False
                 if not use_pts:
                     t = max(index / info.fps, last_t + 1.0 / info.fps)
                 last_t = t
-                if image.ndim == 2:
-                    image = cv2.cvtColor(image, cv2.COLOR_GRAY2BGR)
-                yield Frame(index, t, image)
+                yield Frame(index, float(t), **pixels)
                 index += 1
         finally:
             self.close()
-        if index == 0 and info.frame_count == 0:
-            raise VisionError(f"{info.path}: no frame of this video can be decoded; the file "
-                              f"is damaged or truncated (copy or export it again)")
         if index < info.frame_count * (1.0 - TRUNCATION_TOLERANCE) - 1:
             raise VisionError(f"{info.path}: the video ends after {index} of the "
                               f"{info.frame_count} frames it declares; the file is truncated "

@@ -195,6 +195,55 @@ def test_a_model_card_beside_the_model_overrides_detection(tmp_path):
     assert_pose(model(image, box=BOX)[0], exp, tol=1.0)
 
 
+def test_input_tensor_is_the_normalised_rgb_crop(tmp_path):
+    """The feed equals the crop computed here another way: cv2.warpAffine with the test's own
+    crop matrix, channels reversed, (x - mean) / std in float64, NCHW; an int32 NHWC model
+    gets the rounded RGB pixels themselves."""
+    import cv2
+
+    rng = np.random.default_rng(11)
+    image = cv2.GaussianBlur(rng.integers(0, 256, (480, 640, 3), dtype=np.uint8), (5, 5), 0)
+    x0, y0, x1, y1 = BOX
+    s = min(192 / ((x1 - x0) * 1.25), 256 / ((y1 - y0) * 1.25))
+    A = np.array([[s, 0, 95.5 - s * (x0 + x1) / 2], [0, s, 127.5 - s * (y0 + y1) / 2]])
+    crop = cv2.warpAffine(image, A, (192, 256), flags=cv2.INTER_LINEAR)
+    model = load_model(heatmap_model(tmp_path / "hrnet.onnx", np.zeros((17, 2))))
+    feeds, A_used = model.adapter.preprocess(image, BOX)
+    np.testing.assert_allclose(A_used, A, atol=1e-12)
+    expected = ((crop[:, :, ::-1] - np.array(MEAN)) / np.array(STD)).transpose(2, 0, 1)[None]
+    assert feeds["input"].dtype == np.float32 and feeds["input"].shape == (1, 3, 256, 192)
+    np.testing.assert_allclose(feeds["input"], expected, atol=1e-5)
+
+    out = np.zeros((1, 1, 17, 3), np.float32)
+    path = constant_model(tmp_path / "movenet.onnx", ("input", [1, 192, 192, 3]),
+                          [("output_0", out)], in_type=TensorProto.INT32)
+    feeds, A = load_model(path).adapter.preprocess(image, None)  # the whole frame, letterboxed
+    view = cv2.warpAffine(image, A, (192, 192), flags=cv2.INTER_LINEAR,
+                          borderValue=(0, 0, 0))
+    assert feeds["input"].dtype == np.int32
+    np.testing.assert_array_equal(feeds["input"][0], view[:, :, ::-1])
+
+
+def test_a_decoded_video_frame_goes_in_without_converting_the_whole_frame(tmp_path):
+    """A Frame from the video reader (YUV planes) goes to the model as it is: the adapter warps
+    its planes (their agreement with the BGR path is tested in test_video) and the keypoints
+    land on the blobs; the whole frame is never converted to BGR."""
+    from vision.video import open_video, write_video
+
+    pts = grid_points(BOX)
+    image = draw_blobs((640, 480), pts, sigma=6.0, channel=2)
+    video = write_video(tmp_path / "blobs.mp4", [image, image], 25.0)
+    model = load_model(heatmap_model(tmp_path / "hrnet.onnx",
+                                     fit_map(BOX, 192, 256, 1.25)(pts) / 4))
+    frame = next(iter(open_video(video)))
+    assert frame.yuv is not None
+    person = model(frame, box=BOX)[0]
+    assert "image" not in frame.__dict__
+    # H.264 (crf 18, 4:2:0) alters the blobs' profile a little, and DARK on maps sampled every
+    # 8 original px turns that into ~1 px (the uncompressed image gives 0.06 px).
+    assert_pose(person, skeleton_expected(COCO, pts), tol=1.5)
+
+
 # ---------------------------------------------------------------------------------------------
 # SimCC (RTMPose): derived from the input
 # ---------------------------------------------------------------------------------------------

@@ -9,7 +9,15 @@ import numpy as np
 import pytest
 
 from vision.errors import VisionError
-from vision.video import Mp4Writer, mp4_boxes, open_video, probe_mp4, video_info, write_video
+from vision.video import (
+    Frame,
+    Mp4Writer,
+    mp4_boxes,
+    open_video,
+    probe_mp4,
+    video_info,
+    write_video,
+)
 
 W, H, FPS, N = 96, 64, 25.0, 30
 
@@ -168,3 +176,114 @@ def test_reads_other_containers(tmp_path):
         assert r.info.frame_count == 0 and r.info.duration_s is None
         t, images = r.read_all()
     assert len(images) == 8 and np.all(np.diff(t) > 0)
+
+
+def _colour_disc(size, centre, radius, bgr):
+    """Gradients in blue and green, flat red, and one anti-aliased disc."""
+    w, h = size
+    yy, xx = np.mgrid[0:h, 0:w]
+    img = np.stack([60 + 80 * xx / w, 70 + 60 * yy / h, 60 + 0 * xx], axis=2).astype(np.uint8)
+    cv2.circle(img, (round(16 * centre[0]), round(16 * centre[1])), round(16 * radius), bgr, -1,
+               cv2.LINE_AA, shift=4)
+    return img
+
+
+def _centroid(img, centre, r, channel):
+    """Intensity centroid of one channel above its background, in a window around ``centre``."""
+    x0, y0 = int(centre[0] - r), int(centre[1] - r)
+    sub = img[y0:y0 + 2 * r + 1, x0:x0 + 2 * r + 1, channel].astype(float)
+    sub = np.clip(sub - np.median(sub), 0, None)
+    yy, xx = np.mgrid[0:sub.shape[0], 0:sub.shape[1]]
+    return np.array([(xx * sub).sum() / sub.sum() + x0, (yy * sub).sum() / sub.sum() + y0])
+
+
+@pytest.mark.parametrize(("A", "size"), [
+    (np.array([[2.0, 0, -150.0], [0, 2.0, -60.0]]), (96, 128)),   # zoomed crop
+    (np.array([[0.37, 0, 3.2], [0, 0.37, 20.5]]), (97, 75)),       # letterbox, odd size, pad
+])
+def test_frame_warps_its_yuv_planes_like_its_bgr_image(tmp_path, A, size):
+    """Frame.warp on the decoder's 4:2:0 planes gives what warping the converted BGR frame
+    gives: the same picture (mean difference under one level), the disc where the map puts it
+    (within 0.1 px, bilinear chroma; the BGR path replicates chroma over 2x2 blocks), and the
+    pad colour outside the frame."""
+    centre = (101.3, 57.6)
+    img = _colour_disc((240, 160), centre, 9.0, (40, 40, 230))
+    path = write_video(tmp_path / "disc.mp4", [img, img], 25.0, crf=10)
+    planes = next(iter(open_video(path)))
+    assert planes.yuv is not None and planes.size == (240, 160)
+    out = planes.warp(A, size, 114.0)
+    assert "image" not in planes.__dict__  # the whole frame was not converted
+    ref = cv2.warpAffine(planes.image, A, size, flags=cv2.INTER_LINEAR,
+                         borderMode=cv2.BORDER_CONSTANT, borderValue=(114, 114, 114))
+    assert out.shape == ref.shape == (size[1], size[0], 3)
+    assert np.abs(out.astype(int) - ref).mean() < 1.0
+    want = A[:, :2] @ centre + A[:, 2]
+    r = int(np.ceil(12 * A[0, 0])) + 2
+    np.testing.assert_allclose(_centroid(out, want, r, 2), want, atol=0.1)
+    inside = cv2.warpAffine(np.ones((160, 240), np.uint8), A, size) > 0
+    if not inside.all():  # the letterbox: grey where the frame is not
+        grey = out[cv2.erode((~inside).astype(np.uint8), np.ones((3, 3))) > 0]
+        assert np.abs(grey.astype(int) - 114).max() <= 1
+
+
+def test_frame_holds_planes_or_bgr():
+    with pytest.raises(ValueError, match="exactly one of yuv and bgr"):
+        Frame(0, 0.0)
+    img = _frame(0)
+    f = Frame(0, 0.0, bgr=img)
+    assert f.size == (W, H) and f.image is img
+    np.testing.assert_array_equal(f.warp(np.array([[1.0, 0, 0], [0, 1.0, 0]]), (W, H), 0), img)
+
+
+def test_rotated_phone_video_is_turned_upright(tmp_path):
+    """A phone stores portrait video as landscape frames plus a display rotation: frames come
+    out as players show them (the rotation OpenCV also applies), the size as displayed."""
+    import imageio_ffmpeg
+
+    img = np.full((H, W, 3), 40, np.uint8)
+    img[:10, :20] = 255  # a white block at the top left of the stored frame
+    flat = write_video(tmp_path / "flat.mp4", [img, img, img], FPS)
+    rotated = tmp_path / "rotated.mp4"
+    subprocess_ok = __import__("subprocess").run(
+        [imageio_ffmpeg.get_ffmpeg_exe(), "-v", "error", "-display_rotation", "90", "-i",
+         str(flat), "-c", "copy", str(rotated)], check=False)
+    assert subprocess_ok.returncode == 0
+    with open_video(rotated) as r:
+        assert r.info.size == (H, W) and r.info.rotation_deg == 90
+        _, images = r.read_all()
+    assert images[0].shape == (W, H, 3)
+    cap = cv2.VideoCapture(str(rotated))
+    ok, shown = cap.read()
+    cap.release()
+    assert ok and np.abs(images[0].astype(int) - shown).mean() < 1.0
+    np.testing.assert_allclose(images[0].astype(int), np.rot90(img).astype(int), atol=12)
+
+
+def test_audio_only_file_is_a_clear_error(tmp_path):
+    import subprocess
+
+    import imageio_ffmpeg
+
+    audio = tmp_path / "whistle.m4a"
+    subprocess.run([imageio_ffmpeg.get_ffmpeg_exe(), "-v", "error", "-f", "lavfi", "-i",
+                    "sine=frequency=1000:duration=0.5", "-c:a", "aac", str(audio)], check=True)
+    with pytest.raises(VisionError, match=r"whistle.m4a: this file holds only audio, no video "
+                                          r"stream; give a video file"):
+        open_video(audio)
+
+
+def test_plane_colour_map_is_opencvs_bt601_conversion():
+    """The matrix Frame.warp applies to warped planes converts like cv2.COLOR_YUV2BGR_I420 (to
+    one level, over random limited-range values), so both paths show the same colours."""
+    from vision.video import _YUV_TO_BGR
+
+    rng = np.random.default_rng(0)
+    y = rng.integers(16, 236, (64, 64), dtype=np.uint8)
+    u, v = (rng.integers(16, 241, (32, 32), dtype=np.uint8) for _ in range(2))
+    ref = cv2.cvtColor(np.concatenate([y.ravel(), u.ravel(), v.ravel()]).reshape(-1, 64),
+                       cv2.COLOR_YUV2BGR_I420)
+    def up(c):
+        return np.repeat(np.repeat(c, 2, axis=0), 2, axis=1)
+
+    mine = cv2.transform(cv2.merge([y, up(u), up(v)]), _YUV_TO_BGR)
+    assert np.abs(mine.astype(int) - ref).max() <= 1

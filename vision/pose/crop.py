@@ -13,13 +13,32 @@ Convention (OpenCV's): pixel centres sit at integer coordinates, so an image of 
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Literal, Protocol, runtime_checkable
 
 import cv2
 import numpy as np
 
 Resize = Literal["affine", "letterbox", "stretch"]
 Box = tuple[float, float, float, float]
+
+
+@runtime_checkable
+class Warpable(Protocol):
+    """An image that makes its own warped views (:class:`vision.video.Frame` does, from the
+    decoder's YUV planes, without converting the whole frame to BGR): ``size`` (w, h) px and
+    ``warp(A [2,3], (w_in, h_in), pad_value) -> [h_in, w_in, 3] uint8 BGR``."""
+
+    @property
+    def size(self) -> tuple[int, int]: ...
+
+    def warp(self, A: np.ndarray, size: tuple[int, int], pad_value: float) -> np.ndarray: ...
+
+
+def image_size(image: np.ndarray | Warpable) -> tuple[int, int]:
+    """(w, h) px of a BGR array [H,W,3] or a :class:`Warpable`."""
+    if isinstance(image, np.ndarray):
+        return image.shape[1], image.shape[0]
+    return tuple(int(v) for v in image.size)
 
 
 def frame_box(width: int, height: int) -> Box:
@@ -43,11 +62,14 @@ def box_to_input(box: Box, input_size: tuple[int, int], resize: Resize,
                      [0.0, sy, (h_in - 1) / 2 - sy * cy]])
 
 
-def warp(image: np.ndarray, A: np.ndarray, input_size: tuple[int, int],
+def warp(image: np.ndarray | Warpable, A: np.ndarray, input_size: tuple[int, int],
          pad_value: float) -> np.ndarray:
-    """The model's view ``[h_in, w_in, 3]`` of ``image [H,W,3]`` through ``A`` (bilinear; outside
-    the image filled with ``pad_value``)."""
-    return cv2.warpAffine(image, A, tuple(int(v) for v in input_size), flags=cv2.INTER_LINEAR,
+    """The model's view ``[h_in, w_in, 3]`` uint8 BGR of ``image`` (BGR [H,W,3] or a
+    :class:`Warpable`) through ``A`` (bilinear; outside the image filled with ``pad_value``)."""
+    size = tuple(int(v) for v in input_size)
+    if not isinstance(image, np.ndarray):
+        return image.warp(A, size, pad_value)
+    return cv2.warpAffine(image, A, size, flags=cv2.INTER_LINEAR,
                           borderMode=cv2.BORDER_CONSTANT, borderValue=(pad_value,) * 3)
 
 

@@ -23,7 +23,7 @@ from vision.keypoints import Layout, layout_for_count, load_layout
 from vision.pose.adapters import ADAPTERS, Adapter, Mismatch
 from vision.pose.adapters.base import ONNX_DTYPES
 from vision.pose.card import ModelCard, TensorInfo, card_beside, load_card
-from vision.pose.crop import Box
+from vision.pose.crop import Box, Warpable
 
 log = logging.getLogger(__name__)
 
@@ -84,7 +84,8 @@ def _choose_adapter(path: Path, inputs: list[TensorInfo], outputs: list[TensorIn
 
 
 class PoseModel:
-    """An ONNX pose model: ``self(image_bgr [H,W,3] uint8, box=None) -> list[PersonPose]``.
+    """An ONNX pose model: ``self(image, box=None) -> list[PersonPose]``, ``image`` BGR
+    [H,W,3] uint8 or a :class:`vision.video.Frame`.
 
     ``name`` (the file stem), ``format``, ``layout``, ``adapter``; ``timings_ms`` holds the last
     call's ``preprocess``, ``infer`` and ``decode`` milliseconds."""
@@ -99,11 +100,20 @@ class PoseModel:
     def __repr__(self) -> str:
         return f"PoseModel({self.name!r}, format={self.format!r}, layout={self.layout.name!r})"
 
-    def __call__(self, image_bgr: np.ndarray, box: Box | None = None) -> list[PersonPose]:
-        image = np.asarray(image_bgr)
-        if image.ndim != 3 or image.shape[2] != 3 or image.dtype != np.uint8:
-            raise VisionError(f"pose model {self.name}: expected a BGR image [H,W,3] uint8, got "
-                              f"shape {list(image.shape)} {image.dtype}")
+    def __call__(self, image_bgr: np.ndarray | Warpable, box: Box | None = None
+                 ) -> list[PersonPose]:
+        """People in ``image_bgr``: a BGR image [H,W,3] uint8 or a decoded video frame
+        (:class:`vision.video.Frame`, cheaper: only the model's view is converted from YUV);
+        ``box`` (x0, y0, x1, y1) px where a top-down model should look (None: the whole
+        frame)."""
+        if isinstance(image_bgr, Warpable):
+            image = image_bgr
+        else:
+            image = np.asarray(image_bgr)
+            if image.ndim != 3 or image.shape[2] != 3 or image.dtype != np.uint8:
+                raise VisionError(f"pose model {self.name}: expected a BGR image [H,W,3] uint8 "
+                                  f"or a video frame, got shape {list(image.shape)} "
+                                  f"{image.dtype}")
         if box is not None:
             box = tuple(float(v) for v in box)
             if (len(box) != 4 or not all(math.isfinite(v) for v in box)

@@ -12,16 +12,17 @@ An adapter is preprocess -> (onnxruntime) -> decode:
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, cached_property
 from typing import ClassVar, Literal
 
+import cv2
 import numpy as np
 
 from common import configio
 from common.configio import Strict
 from common.paths import sample_configs_dir
 from vision.pose.card import DecodeSpec, InputSpec, ModelCard, TensorInfo
-from vision.pose.crop import Box, box_to_input, frame_box, warp
+from vision.pose.crop import Box, Warpable, box_to_input, frame_box, image_size, warp
 
 ONNX_DTYPES = {"tensor(float)": "float32", "tensor(float16)": "float16",
                "tensor(double)": "float64", "tensor(int32)": "int32", "tensor(int64)": "int64",
@@ -155,27 +156,37 @@ class Adapter:
     def decode(self, outputs: list[np.ndarray], A: np.ndarray) -> list[RawPose]:
         raise NotImplementedError
 
-    def preprocess(self, image_bgr: np.ndarray, box: Box | None
+    def preprocess(self, image: np.ndarray | Warpable, box: Box | None
                    ) -> tuple[dict[str, np.ndarray], np.ndarray]:
-        """``image_bgr [H,W,3]`` uint8 -> feeds ``{name: [1,3,h,w] or [1,h,w,3]}`` and the affine
-        ``A [2,3]`` original px -> input px. Top-down adapters look at ``box`` enlarged by
-        ``padding``; with no box (or a whole-image adapter) at the whole frame, unpadded."""
+        """``image`` (BGR [H,W,3] uint8, or a decoded video frame that warps itself) -> feeds
+        ``{name: [1,3,h,w] or [1,h,w,3]}`` and the affine ``A [2,3]`` original px -> input px.
+        Top-down adapters look at ``box`` enlarged by ``padding``; with no box (or a whole-image
+        adapter) at the whole frame, unpadded."""
         spec = self.input
-        H, W = image_bgr.shape[:2]
+        W, H = image_size(image)
         if box is None or not self.top_down:
             A = box_to_input(frame_box(W, H), spec.size, spec.resize, 1.0)
         else:
             A = box_to_input(box, spec.size, spec.resize, spec.padding)
-        view = warp(image_bgr, A, spec.size, spec.pad_value)
-        if spec.color == "rgb":
-            view = view[:, :, ::-1]
-        x = view.astype(np.float32)
-        x -= np.float32(spec.mean)
-        x *= np.float32(1.0) / np.float32(spec.std)
+        view = warp(image, A, spec.size, spec.pad_value)  # [h,w,3] uint8 BGR
+        x = cv2.transform(view.astype(np.float32), self._normalise)  # [h,w,3] model channels
         if spec.dtype.startswith(("int", "uint")):
-            x = np.rint(x)
+            x = np.rint(x, out=x)
             if spec.dtype == "uint8":
-                x = np.clip(x, 0, 255)
-        x = x.astype(spec.dtype)
-        x = x.transpose(2, 0, 1)[None] if spec.layout == "nchw" else x[None]
-        return {spec.name: np.ascontiguousarray(x)}, A
+                x = np.clip(x, 0, 255, out=x)
+        if spec.layout == "nchw":
+            x = x.transpose(2, 0, 1)
+        return {spec.name: np.ascontiguousarray(x, dtype=spec.dtype)[None]}, A
+
+    @cached_property
+    def _normalise(self) -> np.ndarray:
+        """``M [3,4]`` float32 taking a BGR pixel (0..255) to the model's channels in one affine
+        map (``cv2.transform``): channel order (RGB models take B and R swapped), then
+        ``(v - mean) / std`` with the card's mean and std in the model's channel order."""
+        spec = self.input
+        mean, std = np.asarray(spec.mean, float), np.asarray(spec.std, float)
+        order = [2, 1, 0] if spec.color == "rgb" else [0, 1, 2]  # model channel <- BGR channel
+        M = np.zeros((3, 4))
+        M[np.arange(3), order] = 1.0 / std
+        M[:, 3] = -mean / std
+        return M.astype(np.float32)
