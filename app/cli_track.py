@@ -67,7 +67,7 @@ def run_track(video: Path, model: Path, out: Path, *, card: Path | None = None,
         tracker = SwimmerTracker(SKELETON, cfg, image_size=info.size)
         infer_ms: list[float] = []
         for frame in reader:
-            people = pose(frame.image, box=tracker.box())
+            people = pose(frame, box=tracker.box())  # the adapter converts only its crop
             infer_ms.append(float(pose.timings_ms.get("infer", 0.0)))
             tracker.add(frame.t_s, people)
             if progress is not None:

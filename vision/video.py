@@ -152,17 +152,6 @@ class Frame:
         return cv2.transform(cv2.merge(warped), _YUV_TO_BGR)
 
 
-@contextlib.contextmanager
-def quiet_opencv():
-    """OpenCV's warning on a file it cannot open is ours to report: silence it meanwhile."""
-    level = cv2.utils.logging.getLogLevel()
-    cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_ERROR)
-    try:
-        yield
-    finally:
-        cv2.utils.logging.setLogLevel(level)
-
-
 def _not_a_video(path: Path) -> VisionError:
     return VisionError(f"{path}: cannot read this file as a video (not a video, or damaged or "
                        f"truncated so that its header is missing); give a video file that a "

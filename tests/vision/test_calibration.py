@@ -264,7 +264,7 @@ def test_unreadable_source(tmp_path):
     board = load_board(BOARDS / "charuco_7x5.yaml")
     bad = tmp_path / "clip.mp4"
     bad.write_bytes(b"not a video at all")
-    with pytest.raises(VisionError, match="not a readable video"):
+    with pytest.raises(VisionError, match=r"clip\.mp4: cannot read this file as a video"):
         calibrate_intrinsics(bad, board)
     empty = tmp_path / "empty"
     empty.mkdir()

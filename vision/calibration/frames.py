@@ -11,7 +11,7 @@ import cv2
 import numpy as np
 
 from vision.errors import VisionError
-from vision.video import quiet_opencv
+from vision.video import open_video, video_info
 
 log = logging.getLogger(__name__)
 
@@ -52,33 +52,18 @@ def _folder_frames(folder: Path, count: int) -> Iterator[tuple[str, np.ndarray]]
 
 
 def _video_frames(path: Path, count: int) -> Iterator[tuple[str, np.ndarray]]:
-    with quiet_opencv():  # FFmpeg's and OpenCV's own complaints: the error below says it
-        cap = cv2.VideoCapture(str(path))
-    try:
-        if not cap.isOpened():
-            raise VisionError(f"{path}: not a readable video (give a video file OpenCV can "
-                              "open, or a folder of images)")
-        fps = cap.get(cv2.CAP_PROP_FPS) or 0.0
-        n = int(cap.get(cv2.CAP_PROP_FRAME_COUNT) or 0)
-        if n <= 0:  # unknown length: count the frames first (grab does not decode)
-            while cap.grab():
-                n += 1
-            cap.release()
-            cap = cv2.VideoCapture(str(path))
-        wanted = set(_spread(n, count))
-        got = 0
-        for index in range(n):
-            if not cap.grab():
-                break
-            if index not in wanted:
-                continue
-            ok, frame = cap.retrieve()
-            if not ok or frame is None:
-                continue
-            got += 1
-            when = f" ({index / fps:.2f} s)" if fps > 0 else ""
-            yield f"frame {index}{when}", frame
-        if got == 0:
-            raise VisionError(f"{path}: no frame could be decoded (truncated or not a video?)")
-    finally:
-        cap.release()
+    """Every frame is decoded (H.264 cannot skip ahead cheaply), but only the picked ones are
+    converted to BGR."""
+    n = video_info(path).frame_count
+    if n <= 0:  # a raw stream: count its frames first
+        with open_video(path) as r:
+            n = sum(1 for _ in r)
+    wanted = set(_spread(n, count))
+    got = 0
+    with open_video(path) as r:
+        for frame in r:
+            if frame.index in wanted:
+                got += 1
+                yield f"frame {frame.index} ({frame.t_s:.2f} s)", frame.image
+    if got == 0:
+        raise VisionError(f"{path}: no frame could be decoded (truncated or not a video?)")
