@@ -59,23 +59,29 @@ def make_video(path: Path, frames: int) -> None:
 
 
 def time_decode(path: Path, repeats: int) -> dict[str, float]:
-    """Best of ``repeats``, milliseconds per frame: reading the clip with vision.video (frames
-    kept in YUV), the same plus converting every whole frame to BGR (``frame.image``, which the
-    pipeline does not need), and OpenCV's ``VideoCapture.read`` (decode and BGR) for reference;
-    and the frame count."""
-    best = {"read": np.inf, "read_bgr": np.inf, "opencv_read_bgr": np.inf}
+    """Best of ``repeats``, milliseconds per frame once the video is open: reading the clip with
+    vision.video (frames kept in YUV), the same plus converting every whole frame to BGR
+    (``frame.image``, which the pipeline does not need), and OpenCV's ``VideoCapture.read``
+    (decode and BGR) for reference; the one-time cost of opening the file (FFmpeg probes the
+    stream and decodes the first frame) in ms; and the frame count."""
+    best = {"read": np.inf, "read_bgr": np.inf, "opencv_read_bgr": np.inf, "open_ms": np.inf}
     n = 0
     for _ in range(repeats):
         t0 = time.perf_counter()
-        n = sum(1 for _ in open_video(path))
-        best["read"] = min(best["read"], 1e3 * (time.perf_counter() - t0) / n)
+        reader = open_video(path)
+        best["open_ms"] = min(best["open_ms"], 1e3 * (time.perf_counter() - t0))
         t0 = time.perf_counter()
-        for f in open_video(path):
+        n = sum(1 for _ in reader)
+        best["read"] = min(best["read"], 1e3 * (time.perf_counter() - t0) / n)
+        reader = open_video(path)
+        t0 = time.perf_counter()
+        for f in reader:
             f.image  # noqa: B018 (the conversion is the point)
         best["read_bgr"] = min(best["read_bgr"], 1e3 * (time.perf_counter() - t0) / n)
         cap = cv2.VideoCapture(str(path), cv2.CAP_FFMPEG)
+        cap.read()  # the first frame, as open_video decodes it on opening
         t0 = time.perf_counter()
-        got = 0
+        got = 1
         while cap.read()[0]:
             got += 1
         best["opencv_read_bgr"] = min(best["opencv_read_bgr"],
@@ -108,8 +114,9 @@ class _Pose:
     score: float
 
 
-def time_tracking(frames: int) -> float:
-    """Milliseconds per frame of build_track on two noisy people, with gaps and a swap."""
+def time_tracking(frames: int, repeats: int) -> float:
+    """Milliseconds per frame of build_track on two noisy people, with gaps and a swap (best of
+    ``repeats``)."""
     rng = np.random.default_rng(1)
     K = len(SKELETON)
     body = rng.uniform(-150, 150, (K, 2))
@@ -128,25 +135,44 @@ def time_tracking(frames: int) -> float:
         results.append(people)
     cfg = TrackingConfig.load()
     build_track(results[:50], t[:50], names=SKELETON, config=cfg)  # warm
-    t0 = time.perf_counter()
-    build_track(results, t, names=SKELETON, config=cfg)
-    return 1e3 * (time.perf_counter() - t0) / frames
+    best = np.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        build_track(results, t, names=SKELETON, config=cfg)
+        best = min(best, 1e3 * (time.perf_counter() - t0) / frames)
+    return best
+
+
+def cpu_ticks() -> np.ndarray | None:
+    """The machine's CPU time counters (/proc/stat: user nice system idle iowait irq softirq
+    steal), or None off Linux; their change over the run gives the share stolen by the
+    hypervisor, which slows every figure here."""
+    try:
+        with open("/proc/stat") as f:
+            return np.array(f.readline().split()[1:9], dtype=float)
+    except OSError:
+        return None
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--frames", type=int, default=90, help="1080p frames to decode")
+    ap.add_argument("--frames", type=int, default=300,
+                    help="1080p frames to decode (x264 puts a key frame every 250)")
     ap.add_argument("--track-frames", type=int, default=3000, help="frames of detections")
-    ap.add_argument("--repeats", type=int, default=3, help="best of this many decodes")
+    ap.add_argument("--repeats", type=int, default=3, help="best of this many runs")
     args = ap.parse_args()
     cv2.setNumThreads(os.cpu_count() or 1)
+    ticks0 = cpu_ticks()
     with tempfile.TemporaryDirectory(prefix="strokelab_bench_") as d:
         clip = Path(d) / "clip_1080p.mp4"
         make_video(clip, args.frames)
         decode = time_decode(clip, args.repeats)
         pose = time_pose(clip, Path(d))
     n = decode["frames"]
-    track_ms = time_tracking(args.track_frames)
+    track_ms = time_tracking(args.track_frames, args.repeats)
+    ticks1 = cpu_ticks()
+    steal = (float((ticks1 - ticks0)[7] / max((ticks1 - ticks0).sum(), 1))
+             if ticks0 is not None else None)
     stages = {"decode": decode["read"]}
     stages["pose preprocess"] = pose["preprocess"]
     stages["pose decode"] = pose["decode"]
@@ -159,19 +185,27 @@ def main() -> None:
         print(f"{k:18} {v:8.3f}")
     print(f"{'total':18} {total:8.3f}   target <= {TARGET_MS:g} ms: "
           f"{'met' if total <= TARGET_MS else 'NOT met'}")
+    minute = 60 * FPS
+    print(f"(once per video, not counted: opening it, {decode['open_ms']:.0f} ms = "
+          f"{decode['open_ms'] / minute:.3f} ms per frame of a one-minute clip)")
     print(f"(for reference, not counted: decode and whole-frame BGR {decode['read_bgr']:.3f} ms; "
           f"OpenCV's VideoCapture.read {decode['opencv_read_bgr']:.3f} ms)")
+    if steal is not None:
+        print(f"(CPU time taken by the hypervisor during the run: {100 * steal:.0f}%; figures "
+              f"from a contended machine are slower)")
     print(f"(the tiny model's own inference, not counted: {pose['infer_tiny_model']:.3f} ms)")
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     atomic_write_text(RESULTS, json.dumps({
         "command": f"python bench/track.py --frames {args.frames} "
-                   f"--track-frames {args.track_frames}",
+                   f"--track-frames {args.track_frames} --repeats {args.repeats}",
         "machine": platform.machine(), "cpus": os.cpu_count(), "frame_size": [W, H],
         "ms_per_frame": stages, "total_ms_per_frame": total,
         "reference_ms_per_frame": {"decode_and_whole_frame_bgr": decode["read_bgr"],
                                    "opencv_videocapture_read": decode["opencv_read_bgr"]},
         "target_ms": TARGET_MS,
         "target_met": total <= TARGET_MS,
+        "open_video_ms_once": decode["open_ms"],
+        "cpu_steal_fraction": steal,
         "tiny_model_infer_ms": pose["infer_tiny_model"]}, indent=2) + "\n")
     print(f"wrote {RESULTS}")
 
