@@ -262,8 +262,8 @@ def test_bad_cameras_and_planes():
 
 
 @pytest.mark.parametrize(("name", "size", "fov", "pos", "target", "medium"), [
-    ("side_window", (1920, 1080), 70.0, (25.0, -3.80, -0.70), (25.0, 0.0, -0.50), "water"),
-    ("deck", (1280, 720), 60.0, (25.0, -5.75, 3.0), (25.0, 0.0, -0.30), "air"),
+    ("side_window", (1920, 1080), 70.0, (25.0, -12.55, -0.70), (25.0, -8.75, -0.50), "water"),
+    ("deck", (1280, 720), 60.0, (25.0, -14.5, 3.0), (25.0, -8.75, -0.30), "air"),
 ])
 def test_sample_cameras(name, size, fov, pos, target, medium):
     cam = load_camera(CAMERAS / f"{name}.toml")
@@ -272,10 +272,11 @@ def test_sample_cameras(name, size, fov, pos, target, medium):
     assert np.allclose(cam.K, ref.K) and np.allclose(cam.R, ref.R)
     assert np.allclose(cam.position_m, pos, atol=1e-9)
     x = np.linspace(23.0, 27.0, 21)
-    centre_line = np.column_stack([x, 0 * x, np.full_like(x, -0.3)])  # a swimmer's depth
+    y = np.full_like(x, -8.75)  # the filmed lane's centre line (lane 1)
+    centre_line = np.column_stack([x, y, np.full_like(x, -0.3)])  # a swimmer's depth
     assert cam.in_frame(cam.project(centre_line)).all()
     if medium == "air":
-        surface_line = np.column_stack([x, 0 * x, 0 * x])
+        surface_line = np.column_stack([x, y, 0 * x])
         assert cam.in_frame(cam.project(surface_line)).all()
 
 

@@ -1,0 +1,45 @@
+# How strokelab renders a simulated swim (strokelab render, vision.render): the pool, where the
+# swimmer is in it, colours (RGB 0-255) and the water's look. Markers: markers.yaml.
+#
+# The pool comes from sample_configs/pools/ (FINA geometry: lane lines on the bottom, T ends,
+# end-wall targets). The trajectory's own frame has y = 0 on its start line; it is placed on
+# the centre line of `lane` (0-based from the right facing the turn wall, as the pool files
+# count), which the sample cameras film.
+pool: long_course_50m
+lane: 1
+
+colors:
+  floor: [205, 222, 226]       # pale tiles
+  lane_line: [25, 30, 45]      # the dark bottom lines and T's (FINA: 0.2-0.3 m wide)
+  wall: [215, 228, 232]
+  deck: [190, 185, 175]
+  skin: [222, 180, 150]
+  suit: [30, 32, 40]           # the pelvis
+  cap: [240, 240, 245]         # the head
+  water: [40, 120, 160]        # what distance fades everything under water to
+  sky: [200, 215, 230]         # above water, where nothing is hit
+  surface_below: [215, 235, 240]  # the surface seen from under water
+
+lane_line_width_m: 0.25
+lane_t_length_m: 1.0
+
+water:
+  # Light fades under water as exp(-path / attenuation_m) toward colors.water (clear pool water:
+  # visibility of tens of metres; 12 m keeps a swimmer 4 m away at 72% of its colour).
+  attenuation_m: 12.0
+  # From under water the surface is mostly a bright mirror (total internal reflection beyond
+  # 48.6 degrees): what lies above it is seen at this much opacity of colors.surface_below.
+  surface_below_opacity: 0.85
+  # From above, the surface reflects this share of colors.sky over what lies beneath.
+  surface_reflectance: 0.08
+
+light:
+  # Surfaces are lit by one distant light from above (the hall's lamps), this many degrees
+  # above the horizon, coming from the -y side, plus ambient light: a surface's colour times
+  # ambient + (1 - ambient) max(0, cos(angle to the light)). Markers are unlit.
+  elevation_deg: 70.0
+  ambient: 0.45
+
+# Box faces and pool planes are cut into cells this big, so that an air camera's refraction
+# (applied to vertices) bends them smoothly.
+refraction_cell_m: 0.08

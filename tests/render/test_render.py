@@ -1,0 +1,180 @@
+"""vision.render: rendered frames agree with the cameras' own projection, keypoint by keypoint.
+
+A short front-crawl swim (sim.simulate) is placed in lane 1 and rendered through the sample
+cameras: the underwater side window (straight rays) and the deck camera (refraction at the
+surface, applied to vertices), at 1280x720. Checked: the truth pixels are the recorded MuJoCo
+site positions projected independently (cv2.projectPoints; for the air camera a brute-force
+Fermat path), coloured markers found by thresholding sit on the truth, the depth test hides
+what lies behind, and bad input is refused clearly."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import cv2
+import numpy as np
+import pytest
+import yaml
+from scipy.optimize import minimize_scalar
+
+from common.paths import sample_configs_dir
+from vision.calibration.pool import load_pool
+from vision.camera import N_WATER, load_camera
+from vision.errors import VisionError
+from vision.keypoints import SKELETON
+from vision.render import Motion, Renderer, load_render_config
+from vision.render.optics import scaled_camera
+from vision.render.scene import lane_centres_y
+
+SIZE = (1280, 720)
+
+
+class Palette:
+    """The marker palette as the renderer reads it (radius_m, pull_m, colors_rgb)."""
+
+    def __init__(self):
+        d = yaml.safe_load((sample_configs_dir() / "markers.yaml").read_text())
+        self.radius_m, self.pull_m, self.colors_rgb = d["radius_m"], d["pull_m"], d["colors_rgb"]
+
+
+@pytest.fixture(scope="module")
+def swim():
+    from sim.swim import SwimConfig, simulate
+
+    tr = simulate(SwimConfig(style="front_crawl", seconds=1.5))
+    cfg = load_render_config()
+    pool = load_pool(cfg.pool)
+    mid = len(tr.t) // 2
+    offset = np.array([25.0 - tr.keypoints[mid, 0, 0], lane_centres_y(pool)[cfg.lane], 0.0])
+    motion = Motion(tr.t, tr.box_names, tr.box_pos, tr.box_quat, tr.box_half_size,
+                    tr.keypoint_names, tr.keypoints, offset)
+    return tr, motion, pool, cfg
+
+
+def _camera(name):
+    return load_camera(sample_configs_dir() / "cameras" / f"{name}.toml")
+
+
+def _fermat_pixel(cam, p):
+    """The air camera's pixel of underwater point p by brute force: the surface point that
+    minimises the optical path |S - C| + n |P - S| (on the vertical plane through C and P)."""
+    c = cam.position_m
+    horiz = p[:2] - c[:2]
+    length = np.linalg.norm(horiz)
+    u = horiz / length
+
+    def path(s):
+        q = np.array([*(c[:2] + s * u), 0.0])
+        return np.linalg.norm(q - c) + N_WATER * np.linalg.norm(p - q)
+
+    s = minimize_scalar(path, bounds=(0, length), method="bounded",
+                        options={"xatol": 1e-12}).x
+    q = np.array([*(c[:2] + s * u), 0.0])
+    px, _ = cv2.projectPoints(q[None], cam.rvec, cam.tvec, cam.K, cam.dist)
+    return px.ravel()
+
+
+@pytest.mark.parametrize("name", ["side_window", "deck"])
+def test_truth_is_the_sites_projected(swim, name):
+    tr, motion, pool, cfg = swim
+    with Renderer(_camera(name), motion, pool, cfg, size=SIZE) as r:
+        cam = r.camera
+        idx = [tr.keypoint_names.index(n) for n in SKELETON]
+        for i in (len(tr.t) // 3, len(tr.t) // 2):
+            t = tr.t[i]
+            frame = r.render(t)
+            sites = tr.keypoints[i, idx] + motion.offset_m  # recorded MuJoCo site positions
+            for k, p in enumerate(sites):
+                if cam.medium == "water" or p[2] >= 0:
+                    ref, _ = cv2.projectPoints(p[None], cam.rvec, cam.tvec, cam.K, cam.dist)
+                    ref = ref.ravel()
+                else:
+                    ref = _fermat_pixel(cam, p)
+                assert np.linalg.norm(frame.keypoints_px[k] - ref) < 0.5, (name, SKELETON[k])
+            assert frame.image.shape == (SIZE[1], SIZE[0], 3)
+            assert frame.depth_m.shape == (SIZE[1], SIZE[0])
+
+
+@pytest.mark.parametrize("name", ["side_window", "deck"])
+def test_markers_sit_on_the_truth(swim, name):
+    """Each visible marker, found by its colour in the frame, is centred on its truth pixel
+    within 1.5 px (markers whose disc is cut by another body part or a neighbour are left
+    out: their visible part is not centred)."""
+    tr, motion, pool, cfg = swim
+    pal = Palette()
+    t = tr.t[len(tr.t) // 2]
+    with Renderer(_camera(name), motion, pool, cfg, size=SIZE, markers=pal) as r:
+        frame = r.render(t)
+        cam = r.camera
+        kp3 = r.keypoints_at(t)
+    img = frame.image.astype(int)
+    checked = 0
+    for k, n in enumerate(SKELETON):
+        if not frame.visible[k]:
+            continue
+        bgr = np.array(pal.colors_rgb[n][::-1])
+        # water fades colours toward the water's: compare chromaticity-free, by distance
+        # to the palette colour faded by the keypoint's own distance
+        mask = np.abs(img - _faded(bgr, cam, kp3[k], cfg)).max(axis=2) < 30
+        n_lab, _, stats, cent = cv2.connectedComponentsWithStats(mask.astype(np.uint8))
+        u, v = frame.keypoints_px[k]
+        near = [j for j in range(1, n_lab) if np.hypot(*(cent[j] - (u, v))) < 20]
+        if len(near) != 1:
+            continue
+        j = near[0]
+        f = cam.K[0, 0]
+        dist = np.linalg.norm(kp3[k] - cam.position_m)
+        full = np.pi * (f * pal.radius_m / max(dist - pal.pull_m, 0.1)) ** 2
+        if stats[j, cv2.CC_STAT_AREA] < 0.8 * full:
+            continue  # partly hidden
+        assert np.hypot(*(cent[j] - (u, v))) < 1.5, n
+        checked += 1
+    assert checked >= 6, checked
+
+
+def _faded(bgr, cam, p, cfg):
+    """The marker colour after the water's fade over the path the keypoint's light travels."""
+    water = np.array(cfg.colors.water[::-1])
+    if cam.medium == "water":
+        path = np.linalg.norm(p - cam.position_m)
+        a = np.exp(-path / cfg.water.attenuation_m)
+        return a * bgr + (1 - a) * water
+    if p[2] >= 0:
+        return bgr
+    s = cam.refraction_points(p[None])[0]
+    a = np.exp(-np.linalg.norm(p - s) / cfg.water.attenuation_m)
+    rho = cfg.water.surface_reflectance
+    return (1 - rho) * (a * bgr + (1 - a) * water) + rho * np.array(cfg.colors.sky[::-1])
+
+
+def test_depth_test_hides_keypoints_behind_the_body(swim):
+    """From the side window, keypoints above the water are never visible, and every keypoint
+    called visible has no surface more than pull_m nearer than itself at its pixel."""
+    tr, motion, pool, cfg = swim
+    t = tr.t[len(tr.t) // 2]
+    with Renderer(_camera("side_window"), motion, pool, cfg, size=SIZE) as r:
+        frame = r.render(t)
+        kp = r.keypoints_at(t)
+        cam = r.camera
+    assert not frame.visible[kp[:, 2] >= 0].any()
+    z = cam.to_camera(kp)[:, 2]
+    for k in np.flatnonzero(frame.visible):
+        u, v = np.rint(frame.keypoints_px[k]).astype(int)
+        assert frame.depth_m[v, u] > z[k] - 0.25
+
+
+def test_bad_input_is_refused(swim):
+    tr, motion, pool, cfg = swim
+    with pytest.raises(VisionError, match=r"motion: box_pos is \(3, 15, 3\), expected"):
+        Motion(tr.t, tr.box_names, tr.box_pos[:3], tr.box_quat, tr.box_half_size,
+               tr.keypoint_names, tr.keypoints)
+    with pytest.raises(VisionError, match="image size must be positive, got 0x720"):
+        scaled_camera(_camera("deck"), (0, 720))
+    sunk = replace(_camera("deck"), tvec=_camera("side_window").tvec,
+                   rvec=_camera("side_window").rvec)
+    with pytest.raises(VisionError, match=r"is in air but its centre is at z = -0\.700 m"):
+        Renderer(sunk, motion, pool, cfg, size=SIZE)
+    few = Motion(tr.t, tr.box_names, tr.box_pos, tr.box_quat, tr.box_half_size,
+                 tr.keypoint_names[:-1], tr.keypoints[:, :-1])
+    with pytest.raises(VisionError, match="the motion has no keypoints r_toe"):
+        Renderer(_camera("deck"), few, pool, cfg, size=SIZE)

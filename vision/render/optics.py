@@ -1,0 +1,185 @@
+"""What a camera sees of the pool beyond straight pinhole rays.
+
+- **Image size**: a camera rendered at another size has its intrinsics scaled (pixel centres
+  kept: ``u' = s (u + 0.5) - 0.5``).
+- **Refraction** (air cameras): a rasteriser draws straight rays, so each underwater vertex
+  ``P`` is moved to its apparent position ``P'``: on the straight line from the lens through
+  the point ``S`` where ``P``'s refracted ray leaves the water (:meth:`Camera.refraction_points`),
+  at the distance travelled along the bent ray, ``|S - C| + |P - S|``. ``P'`` projects exactly
+  where :meth:`Camera.project` puts ``P``, and depth order along each ray is kept, so the depth
+  test stays right. Triangles between vertices are bent only piecewise, hence cells (config
+  ``refraction_cell_m``).
+- **Lens distortion**: the scene is rendered through the ideal pinhole on a canvas large enough
+  for every distorted pixel, then remapped: output pixel ``u`` takes the canvas colour at the
+  ideal pixel of ``u`` (:meth:`Camera.undistort_pixels`, exact to 1e-6 px).
+- **Water** (per pixel, from the depth the renderer returns): under water, light fades as
+  ``exp(-path / attenuation)`` toward the water's colour over the path that runs in water;
+  seen from under water the surface is a bright, mostly opaque sheet over whatever lies above
+  it; seen from above, the surface reflects a little sky over what lies beneath.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import cv2
+import numba
+import numpy as np
+
+from vision.camera import Camera
+from vision.errors import VisionError
+from vision.render.config import RenderConfig
+
+MAX_CANVAS_SCALE = 2.0  # a lens whose ideal image needs a larger canvas is refused
+
+
+def scaled_camera(camera: Camera, size: tuple[int, int] | None) -> Camera:
+    """``camera`` at image ``size`` (w, h) px: intrinsics scaled per axis, pose kept."""
+    if size is None or tuple(size) == tuple(camera.size):
+        return camera
+    w, h = (int(v) for v in size)
+    if w <= 0 or h <= 0:
+        raise VisionError(f"image size must be positive, got {w}x{h}")
+    sx, sy = w / camera.size[0], h / camera.size[1]
+    K = camera.K.copy()
+    K[0, 0], K[0, 1], K[1, 1] = K[0, 0] * sx, K[0, 1] * sx, K[1, 1] * sy
+    K[0, 2], K[1, 2] = sx * (K[0, 2] + 0.5) - 0.5, sy * (K[1, 2] + 0.5) - 0.5
+    return replace(camera, size=(w, h), K=K)
+
+
+def apparent_points(camera: Camera, points_m: np.ndarray) -> np.ndarray:
+    """[N,3] pool points -> [N,3] where a straight-ray pinhole must draw them to show what
+    ``camera`` sees: moved for underwater points of an air camera, unchanged otherwise."""
+    p = np.asarray(points_m, dtype=float).reshape(-1, 3)
+    if camera.medium != "air":
+        return p
+    under = p[:, 2] < 0
+    if not under.any():
+        return p
+    c = camera.position_m
+    s = camera.refraction_points(p[under])
+    to_s = s - c
+    d_air = np.linalg.norm(to_s, axis=1)
+    d_water = np.linalg.norm(p[under] - s, axis=1)
+    out = p.copy()
+    out[under] = c + to_s * ((d_air + d_water) / d_air)[:, None]
+    return out
+
+
+@dataclass(frozen=True)
+class Canvas:
+    """The ideal-pinhole image the scene is rendered into: ``size`` (w, h), intrinsics ``K``;
+    ``map_x``, ``map_y`` [H,W] float32 (the output image's size) the canvas pixel each output
+    pixel shows, or None when the lens has no distortion (canvas = output)."""
+
+    size: tuple[int, int]
+    K: np.ndarray
+    map_x: np.ndarray | None
+    map_y: np.ndarray | None
+
+    def to_output(self, canvas_image: np.ndarray, nearest: bool = False) -> np.ndarray:
+        """A canvas image [h,w,...] -> the camera's distorted image."""
+        if self.map_x is None:
+            return canvas_image
+        return cv2.remap(canvas_image, self.map_x, self.map_y,
+                         cv2.INTER_NEAREST if nearest else cv2.INTER_LINEAR,
+                         borderMode=cv2.BORDER_REPLICATE)
+
+
+def canvas_for(camera: Camera) -> Canvas:
+    """The canvas that covers every pixel of ``camera``'s (distorted) image."""
+    if not np.any(camera.dist):
+        return Canvas(camera.size, camera.K, None, None)
+    w, h = camera.size
+    u, v = np.meshgrid(np.arange(w, dtype=float), np.arange(h, dtype=float))
+    ideal = camera.undistort_pixels(np.stack([u.ravel(), v.ravel()], axis=1))
+    if not np.isfinite(ideal).all():
+        raise VisionError(f"camera {camera.name!r}: its distortion cannot be undone over the "
+                          "whole image; check the distortion coefficients")
+    lo = np.floor(ideal.min(axis=0)) - 2
+    hi = np.ceil(ideal.max(axis=0)) + 2
+    cw, ch = (hi - lo + 1).astype(int)
+    if cw > MAX_CANVAS_SCALE * w or ch > MAX_CANVAS_SCALE * h:
+        raise VisionError(f"camera {camera.name!r}: its lens distortion is too strong to render "
+                          f"(its ideal image would be {cw}x{ch} px for a {w}x{h} image)")
+    K = camera.K.copy()
+    K[0, 2] -= lo[0]
+    K[1, 2] -= lo[1]
+    map_x = (ideal[:, 0] - lo[0]).reshape(h, w).astype(np.float32)
+    map_y = (ideal[:, 1] - lo[1]).reshape(h, w).astype(np.float32)
+    return Canvas((int(cw), int(ch)), K, map_x, map_y)
+
+
+@dataclass(frozen=True)
+class WaterView:
+    """Per canvas pixel: ``ray_norm [h,w]`` (distance along the ray per metre of depth z) and
+    ``t_surface [h,w]`` (m along the ray to the water surface; inf where it never gets there),
+    and the shading constants."""
+
+    ray_norm: np.ndarray
+    t_surface: np.ndarray
+    under_water: bool
+    water_rgb: np.ndarray
+    sky_rgb: np.ndarray
+    surface_rgb: np.ndarray
+    attenuation_m: float
+    surface_opacity: float
+    reflectance: float
+
+
+def water_view(camera: Camera, canvas: Canvas, cfg: RenderConfig) -> WaterView:
+    w, h = canvas.size
+    u, v = np.meshgrid(np.arange(w, dtype=float), np.arange(h, dtype=float))
+    Kinv = np.linalg.inv(canvas.K)
+    xy1 = np.stack([u, v, np.ones_like(u)], axis=-1) @ Kinv.T  # z = 1 in the camera frame
+    norm = np.linalg.norm(xy1, axis=-1)
+    d = (xy1 @ camera.R) / norm[..., None]  # unit directions in the pool frame
+    cz = camera.position_m[2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = -cz / d[..., 2]
+    t = np.where(np.isfinite(t) & (t > 0), t, np.inf)
+    c = cfg.colors
+    return WaterView(norm.astype(np.float32), t.astype(np.float32), bool(cz < 0),
+                     np.array(c.water, np.float32), np.array(c.sky, np.float32),
+                     np.array(c.surface_below, np.float32), cfg.water.attenuation_m,
+                     cfg.water.surface_below_opacity, cfg.water.surface_reflectance)
+
+
+def shade(rgb: np.ndarray, depth_z: np.ndarray, view: WaterView) -> np.ndarray:
+    """The rendered canvas ``rgb [h,w,3]`` uint8 with the water applied, given the renderer's
+    depth ``depth_z [h,w]`` (m along the optical axis, 0 where nothing was hit)."""
+    out = np.empty_like(rgb)
+    _shade(rgb, depth_z, view.ray_norm, view.t_surface, view.under_water, view.water_rgb,
+           view.sky_rgb, view.surface_rgb, np.float32(view.attenuation_m),
+           np.float32(view.surface_opacity), np.float32(view.reflectance), out)
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def _shade(rgb, depth, ray_norm, t_surf, under_water, water, sky, surface, att, opacity,
+           reflect, out):
+    h, w = depth.shape
+    for i in range(h):
+        for j in range(w):
+            z = depth[i, j]
+            hit = z > 0
+            dist = z * ray_norm[i, j] if hit else np.inf  # along the ray to what was hit
+            ts = t_surf[i, j]
+            through = ts < dist  # the ray meets the surface before what it hits
+            if under_water:
+                path = ts if through else dist
+            else:
+                path = dist - ts if through else 0.0
+            a = np.float32(np.exp(-path / att)) if path < np.inf else np.float32(0.0)
+            for k in range(3):
+                c = np.float32(rgb[i, j, k])
+                if under_water:
+                    if through:  # what lies above, blurred by the surface
+                        c = surface[k] if not hit else opacity * surface[k] + (1 - opacity) * c
+                    val = a * c + (1 - a) * water[k]
+                elif through:  # the water's fade, and a little sky reflected
+                    val = (1 - reflect) * (a * c + (1 - a) * water[k]) + reflect * sky[k]
+                else:
+                    val = c if hit else sky[k]
+                out[i, j, k] = np.uint8(min(255.0, max(0.0, val + 0.5)))
+    return out

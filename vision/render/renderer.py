@@ -1,0 +1,274 @@
+"""Frames of the pool and the swimmer through a Camera, with depth and keypoint truth.
+
+One :class:`Renderer` per camera and swim: the pool's meshes are built once (refracted once
+for an air camera), the swimmer's boxes every frame (posed, then refracted per vertex). The
+GL camera is the Camera's ideal pinhole on the lens' canvas (:mod:`.optics`): pyrender's
+``IntrinsicsCamera`` with OpenCV's ``K``, its pose the inverse of the Camera's, with the y and
+z axes flipped (OpenGL cameras look down -z with y up; OpenCV's down +z with y down).
+
+Truth per frame: each keypoint's pixel from :meth:`Camera.project` (distortion and refraction
+included) and whether it is visible: inside the image, in front of the lens, not seen through
+the surface from below (an underwater camera sees the world above as a bright blur), and not
+hidden: nothing lies more than the palette's ``pull_m`` in front of it along its ray (keypoints
+sit inside the body, at joint centres). Markers are spheres drawn ``pull_m`` toward the lens
+along that ray, so a marker shows exactly when its keypoint is visible, centred on its pixel.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+
+from vision.calibration.pool import PoolConfig
+from vision.camera import Camera
+from vision.errors import VisionError
+from vision.keypoints import SKELETON
+from vision.render import optics
+from vision.render.config import RenderConfig
+from vision.render.gl import offscreen_renderer, pyrender
+from vision.render.motion import Motion, box_surface
+from vision.render.scene import pool_meshes
+
+log = logging.getLogger(__name__)
+
+#: pyrender's FLAT mode draws each vertex's colour as it is (no lighting, no gamma): the
+#: lighting is computed here per vertex (:func:`lit_colours`), and markers show their palette
+#: colour exactly. Its lit shader costs four times as much on llvmpipe (208 against 49 ms for a
+#: 1280x720 pool frame).
+_FLIP_YZ = np.diag([1.0, -1.0, -1.0])
+#: Beyond pull_m, how much nearer than its keypoint a surface may be before the keypoint counts
+#: as hidden: a marker's radius and a little more (m).
+VISIBILITY_MARGIN_M = 0.06
+
+
+@dataclass(frozen=True)
+class RenderedFrame:
+    """One frame: ``image`` [H,W,3] uint8 BGR; ``depth_m`` [H,W] float32 distance along the
+    optical axis to what each pixel shows (0: nothing; for an air camera, underwater depths are
+    along the bent ray); ``keypoints_px`` [18,2] px (NaN behind the lens), ``visible`` [18]."""
+
+    t_s: float
+    image: np.ndarray
+    depth_m: np.ndarray
+    keypoints_px: np.ndarray
+    visible: np.ndarray
+
+
+def lit_colours(rgb, normals: np.ndarray, cfg: RenderConfig) -> np.ndarray:
+    """[V,4] RGBA 0..1 per vertex: ``rgb`` (0-255) lit by the config's light through the
+    vertex ``normals [V,3]`` (both sides of a surface lit alike: pool planes are seen from
+    inside, box faces from outside)."""
+    e = np.deg2rad(cfg.light.elevation_deg)
+    to_light = np.array([0.0, -np.cos(e), np.sin(e)])
+    a = cfg.light.ambient
+    k = a + (1 - a) * np.abs(np.asarray(normals, dtype=float) @ to_light)
+    out = np.ones((len(k), 4))
+    out[:, :3] = np.clip(k[:, None] * np.asarray(rgb, dtype=float) / 255.0, 0, 1)
+    return out.astype(np.float32)
+
+
+def gl_camera_pose(camera: Camera) -> np.ndarray:
+    """[4,4] the GL camera's pose (camera -> pool) for an OpenCV-convention ``camera``."""
+    pose = np.eye(4)
+    pose[:3, :3] = camera.R.T @ _FLIP_YZ
+    pose[:3, 3] = camera.position_m
+    return pose
+
+
+def near_plane_m(camera: Camera, pool: PoolConfig, default_m: float = 0.05) -> float:
+    """The GL near plane: ``default_m``, or for a camera behind a pool wall (an underwater
+    window) just beyond the wall where the image's corner rays cross it, so the wall is cut
+    away where the camera looks through it (the window)."""
+    c = camera.position_m
+    L, W = pool.length_m, pool.width_m
+    walls = [(0, 0.0, c[0] < 0), (0, L, c[0] > L), (1, -W / 2, c[1] < -W / 2),
+             (1, W / 2, c[1] > W / 2)]
+    behind = [(axis, at) for axis, at, is_behind in walls if is_behind]
+    if not behind or camera.medium == "air":  # in air it looks over the walls from the deck
+        return default_m
+    w, h = camera.size
+    corners = np.array([[0, 0], [w - 1, 0], [0, h - 1], [w - 1, h - 1], [w / 2, h / 2]], float)
+    _, d = camera.rays(corners)
+    axis_dir = camera.R[2]  # the optical axis in the pool frame
+    near = default_m
+    for axis, at in behind:
+        with np.errstate(divide="ignore"):
+            t = (at - c[axis]) / d[:, axis]
+        if not (np.all(t > 0) and np.all(np.isfinite(t))):
+            raise VisionError(f"camera {camera.name!r} stands behind a pool wall but does not "
+                              "look through it; place it in the pool or facing the wall")
+        near = max(near, float(np.max(t * (d @ axis_dir))) + 0.02)
+    if near > 1.0:
+        raise VisionError(f"camera {camera.name!r} is {near:.2f} m behind the pool wall it "
+                          "looks through (along its corner rays); an underwater window camera "
+                          "sits within a metre of the glass")
+    return near
+
+
+def _box_colour(name: str, cfg: RenderConfig) -> tuple[int, int, int]:
+    if name == "head":
+        return cfg.colors.cap
+    if name == "pelvis":
+        return cfg.colors.suit
+    return cfg.colors.skin
+
+
+class Renderer:
+    """Render ``motion`` in ``pool`` through ``camera`` at ``size`` (w, h) px (default the
+    camera's). ``markers``: a palette (:class:`vision.pose.marker_model.MarkerPalette`) to draw
+    coloured markers at the 18 keypoints, or None; its ``pull_m`` sets the visibility test even
+    without markers (0.15 m when there is none)."""
+
+    def __init__(self, camera: Camera, motion: Motion, pool: PoolConfig, cfg: RenderConfig,
+                 size: tuple[int, int] | None = None, markers=None):
+        self.camera = optics.scaled_camera(camera, size)
+        self.motion, self.pool, self.cfg, self.markers = motion, pool, cfg, markers
+        self.pull_m = float(markers.pull_m) if markers is not None else 0.15
+        missing = [n for n in SKELETON if n not in motion.keypoint_names]
+        if missing:
+            raise VisionError(f"the motion has no keypoints {', '.join(missing)}; a strokelab "
+                              f"trajectory records all 18 skeleton names")
+        self._kp_index = np.array([motion.keypoint_names.index(n) for n in SKELETON])
+        if self.camera.medium == "air":
+            self.camera._eye_above_water()  # a clear error for an air camera under water
+        self.canvas = optics.canvas_for(self.camera)
+        self.water = optics.water_view(self.camera, self.canvas, cfg)
+        self._pr = pyrender()
+        self._gl = offscreen_renderer(*self.canvas.size)
+        self._scene = self._build_scene()
+        self._templates = [box_surface(h, cfg.refraction_cell_m) for h in motion.box_half_size]
+        self._groups = {}
+        for b, name in enumerate(motion.box_names):
+            self._groups.setdefault(_box_colour(name, cfg), []).append(b)
+        self._material = self._white()
+        self._swimmer_node = None
+        self._marker_nodes = []
+        if markers is not None:
+            sphere = _icosphere(float(markers.radius_m))
+            for name in SKELETON:
+                mat = self._pr.MetallicRoughnessMaterial(
+                    baseColorFactor=[*(np.array(markers.colors_rgb[name]) / 255.0), 1.0])
+                prim = self._pr.Primitive(positions=sphere[0], indices=sphere[1], material=mat)
+                self._marker_nodes.append(self._scene.add(self._pr.Mesh([prim])))
+
+    def close(self) -> None:
+        if self._gl is not None:
+            self._gl.delete()
+            self._gl = None
+
+    def __enter__(self) -> Renderer:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    # --- scene ---------------------------------------------------------------------------
+
+    def _white(self):
+        return self._pr.MetallicRoughnessMaterial(baseColorFactor=[1.0, 1.0, 1.0, 1.0],
+                                                  doubleSided=True)
+
+    def _build_scene(self):
+        pr = self._pr
+        scene = pr.Scene(bg_color=[0.0, 0.0, 0.0, 1.0])
+        prims = [pr.Primitive(
+            positions=optics.apparent_points(self.camera, p.vertices).astype(np.float32),
+            indices=p.faces.astype(np.uint32), color_0=lit_colours(p.rgb, p.normals, self.cfg),
+            material=self._white()) for p in pool_meshes(self.pool, self.cfg)]
+        scene.add(pr.Mesh(prims))
+        K = self.canvas.K
+        # GL puts pixel centres at half-integers, OpenCV at integers: half a pixel more.
+        cam = pr.IntrinsicsCamera(K[0, 0], K[1, 1], K[0, 2] + 0.5, K[1, 2] + 0.5,
+                                  znear=near_plane_m(self.camera, self.pool), zfar=200.0)
+        scene.add(cam, pose=gl_camera_pose(self.camera))
+        return scene
+
+    def _pose_swimmer(self, pose) -> None:
+        prims = []
+        for rgb, boxes in self._groups.items():
+            verts, faces, normals, base = [], [], [], 0
+            for b in boxes:
+                v, f, n = self._templates[b]
+                verts.append(v @ pose.rot[b].T + pose.pos[b])
+                normals.append(n @ pose.rot[b].T)
+                faces.append(f + base)
+                base += len(v)
+            v = optics.apparent_points(self.camera, np.concatenate(verts))
+            prims.append(self._pr.Primitive(
+                positions=v.astype(np.float32), indices=np.concatenate(faces).astype(np.uint32),
+                color_0=lit_colours(rgb, np.concatenate(normals), self.cfg),
+                material=self._material))
+        if self._swimmer_node is not None:
+            self._scene.remove_node(self._swimmer_node)
+        self._swimmer_node = self._scene.add(self._pr.Mesh(prims))
+
+    # --- frames --------------------------------------------------------------------------
+
+    def keypoints_at(self, t_s: float) -> np.ndarray:
+        """[18,3] pool-frame keypoints (m) in skeleton order at ``t_s``."""
+        return self.motion.at(t_s).keypoints[self._kp_index]
+
+    def render(self, t_s: float) -> RenderedFrame:
+        """The frame at ``t_s`` s of the motion."""
+        if self._gl is None:
+            raise VisionError("this Renderer is closed")
+        pose = self.motion.at(t_s)
+        kp = pose.keypoints[self._kp_index]
+        self._pose_swimmer(pose)
+        cam = self.camera
+        apparent = optics.apparent_points(cam, kp)
+        eye = cam.position_m
+        to_kp = apparent - eye
+        dist = np.linalg.norm(to_kp, axis=1)
+        if self._marker_nodes:
+            pulled = eye + to_kp * (1 - self.pull_m / np.maximum(dist, 1e-9))[:, None]
+            for node, p in zip(self._marker_nodes, pulled, strict=True):
+                m = np.eye(4)
+                m[:3, 3] = p
+                self._scene.set_pose(node, m)
+        rgb, depth = self._gl.render(self._scene, flags=self._pr.RenderFlags.FLAT)
+        shaded = optics.shade(rgb, depth, self.water)
+        visible = self._visible(kp, apparent, dist, depth)
+        image = self.canvas.to_output(shaded)[:, :, ::-1]
+        depth_out = self.canvas.to_output(depth, nearest=True)
+        return RenderedFrame(float(t_s), np.ascontiguousarray(image), depth_out,
+                             cam.project(kp), visible)
+
+    def _visible(self, kp: np.ndarray, apparent: np.ndarray, dist: np.ndarray,
+                 depth: np.ndarray) -> np.ndarray:
+        cam = self.camera
+        px = cam.project(kp)
+        ok = cam.in_frame(px)
+        if cam.medium == "water":
+            ok &= kp[:, 2] < 0  # above the surface: seen (refracted, blurred) through it
+        z = cam.to_camera(apparent)[:, 2]
+        ok &= z > 0
+        K = self.canvas.K
+        with np.errstate(invalid="ignore", divide="ignore"):
+            cu = K[0, 0] * cam.to_camera(apparent)[:, 0] / z + K[0, 2]
+            cv = K[1, 1] * cam.to_camera(apparent)[:, 1] / z + K[1, 2]
+        h, w = depth.shape
+        for k in np.flatnonzero(ok):
+            i, j = int(np.rint(cv[k])), int(np.rint(cu[k]))
+            if not (0 <= i < h and 0 <= j < w):
+                ok[k] = False
+                continue
+            # Hidden when what the pixel shows lies more than pull_m (+ a marker's radius and
+            # a margin) in front of the keypoint along its ray; depth z scales with distance
+            # along the ray, so compare z against z_k (1 - reach / distance_k).
+            reach = self.pull_m + VISIBILITY_MARGIN_M
+            d = depth[i, j]
+            ok[k] = d == 0 or d >= z[k] * (1 - reach / max(dist[k], 1e-9))
+        return ok
+
+
+def _icosphere(radius: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A sphere mesh: (vertices [V,3] m, faces [F,3], normals [V,3])."""
+    import trimesh
+
+    s = trimesh.creation.icosphere(subdivisions=2, radius=radius)
+    v = np.asarray(s.vertices, dtype=np.float32)
+    return v, np.asarray(s.faces, dtype=np.uint32), v / np.linalg.norm(v, axis=1,
+                                                                      keepdims=True)
