@@ -40,6 +40,10 @@ light:
   elevation_deg: 70.0
   ambient: 0.45
 
+# Anti-aliasing: samples per pixel (0 = none, or 2, 4, 8). 4 smooths edges at 2.3x the cost
+# of rendering on llvmpipe (CPU OpenGL); without, a 1280x720 frame renders at over 20 fps.
+multisample: 0
+
 # Box faces and pool planes are cut into cells this big, so that an air camera's refraction
 # (applied to vertices) bends them smoothly.
 refraction_cell_m: 0.08

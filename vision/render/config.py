@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Literal
 
 from pydantic import Field, StrictInt
 
@@ -51,6 +51,7 @@ class RenderConfig(Strict):
     lane_t_length_m: Positive
     water: WaterLook
     light: Light
+    multisample: Literal[0, 2, 4, 8]
     refraction_cell_m: Positive
 
 

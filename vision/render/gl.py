@@ -34,11 +34,57 @@ def pyrender():
     return module
 
 
-def offscreen_renderer(width: int, height: int):
-    """A pyrender OffscreenRenderer of ``width`` x ``height`` px; a clear error without EGL."""
+def set_multisample(samples: int) -> None:
+    """Render with ``samples`` per pixel (0: no anti-aliasing). pyrender 0.1.45 hard-codes 4
+    in its offscreen framebuffer; on llvmpipe that costs 2.3x (74 against 32 ms for a 1280x720
+    pool frame), so the render config chooses. Applies to renderers created afterwards."""
+    import pyrender.renderer as prr
+
+    original = getattr(prr, "_strokelab_original_multisample", None)
+    if original is None:
+        original = prr.glRenderbufferStorageMultisample
+        prr._strokelab_original_multisample = original
+
+    def storage(target, _samples, fmt, width, height):
+        return original(target, int(samples), fmt, width, height)
+
+    prr.glRenderbufferStorageMultisample = storage
+
+
+def offscreen_renderer(width: int, height: int, raw: bool = False):
+    """A pyrender OffscreenRenderer of ``width`` x ``height`` px; a clear error without EGL.
+
+    ``raw``: its ``render`` returns the framebuffer as OpenGL leaves it, (colour [h,w,3] uint8
+    RGB, depth [h,w] float32 0..1 non-linear), both bottom row first, for a caller that flips
+    and linearises them in its own pass (:func:`linear_depth`). pyrender's own read does both
+    in numpy, with boolean indexing: 35 ms of a 1280x720 frame on these machines."""
     pr = pyrender()
     try:
-        return pr.OffscreenRenderer(int(width), int(height))
+        r = pr.OffscreenRenderer(int(width), int(height))
     except Exception as e:  # EGL's own errors are untyped and cryptic
         raise VisionError(f"cannot open an offscreen EGL context ({type(e).__name__}: {e}); "
                           f"{EGL_HELP}") from None
+    if raw:
+        r._renderer._read_main_framebuffer = _raw_reader(r._renderer)
+    return r
+
+
+def _raw_reader(renderer):
+    """pyrender 0.1.45's ``Renderer._read_main_framebuffer`` without its numpy post-processing:
+    resolve the multisampled buffer, read depth and colour as they are."""
+    from OpenGL import GL
+
+    def read(scene, flags):
+        w, h = renderer._main_fb_dims
+        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, renderer._main_fb_ms)
+        GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, renderer._main_fb)
+        GL.glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL.GL_COLOR_BUFFER_BIT, GL.GL_LINEAR)
+        GL.glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL.GL_DEPTH_BUFFER_BIT, GL.GL_NEAREST)
+        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, renderer._main_fb)
+        depth = np.frombuffer(GL.glReadPixels(0, 0, w, h, GL.GL_DEPTH_COMPONENT, GL.GL_FLOAT),
+                              dtype=np.float32).reshape(h, w)
+        color = np.frombuffer(GL.glReadPixels(0, 0, w, h, GL.GL_RGB, GL.GL_UNSIGNED_BYTE),
+                              dtype=np.uint8).reshape(h, w, 3)
+        return color, depth
+
+    return read

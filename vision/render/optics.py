@@ -145,41 +145,71 @@ def water_view(camera: Camera, canvas: Canvas, cfg: RenderConfig) -> WaterView:
                      cfg.water.surface_below_opacity, cfg.water.surface_reflectance)
 
 
-def shade(rgb: np.ndarray, depth_z: np.ndarray, view: WaterView) -> np.ndarray:
-    """The rendered canvas ``rgb [h,w,3]`` uint8 with the water applied, given the renderer's
-    depth ``depth_z [h,w]`` (m along the optical axis, 0 where nothing was hit)."""
-    out = np.empty_like(rgb)
-    _shade(rgb, depth_z, view.ray_norm, view.t_surface, view.under_water, view.water_rgb,
-           view.sky_rgb, view.surface_rgb, np.float32(view.attenuation_m),
-           np.float32(view.surface_opacity), np.float32(view.reflectance), out)
-    return out
+#: exp(-x) tabulated for the water's fade: x = path / attenuation in [0, FADE_MAX] on
+#: FADE_STEPS intervals, linearly interpolated (error < 1e-5; np.exp per pixel cost 13 ms of a
+#: 1280x720 frame). Beyond FADE_MAX the light is gone (exp(-16) = 1e-7).
+FADE_MAX, FADE_STEPS = 16.0, 4096
+_FADE = np.exp(-np.linspace(0.0, FADE_MAX, FADE_STEPS + 1)).astype(np.float32)
 
 
-@numba.njit(cache=True, nogil=True)
-def _shade(rgb, depth, ray_norm, t_surf, under_water, water, sky, surface, att, opacity,
-           reflect, out):
-    h, w = depth.shape
-    for i in range(h):
+def shade(raw_rgb: np.ndarray, raw_depth: np.ndarray, view: WaterView, znear: float,
+          zfar: float) -> tuple[np.ndarray, np.ndarray]:
+    """The GL framebuffer as read (``raw_rgb [h,w,3]`` uint8 RGB, ``raw_depth [h,w]`` float32
+    0..1, bottom row first) -> (image [h,w,3] uint8 BGR with the water applied, depth [h,w]
+    float32 m along the optical axis, 0 where nothing was hit), top row first."""
+    h, w = raw_depth.shape
+    out = np.empty((h, w, 3), np.uint8)
+    depth = np.empty((h, w), np.float32)
+    _shade(raw_rgb, raw_depth, np.float32(znear), np.float32(zfar), view.ray_norm,
+           view.t_surface, view.under_water, view.water_rgb, view.sky_rgb, view.surface_rgb,
+           np.float32(1.0 / view.attenuation_m), np.float32(view.surface_opacity),
+           np.float32(view.reflectance), _FADE, np.float32(FADE_STEPS / FADE_MAX), out, depth)
+    return out, depth
+
+
+_NOTHING = np.float32(1e30)  # the distance of a pixel where nothing was hit
+
+
+@numba.njit(cache=True, nogil=True, parallel=True, fastmath=True)
+def _shade(rgb, raw_depth, n, f, ray_norm, t_surf, under_water, water, sky, surface, inv_att,
+           opacity, reflect, fade, fade_scale, out, depth):
+    h, w = raw_depth.shape
+    one = np.float32(1.0)
+    for i in numba.prange(h):
+        src = h - 1 - i  # OpenGL's rows run bottom to top
         for j in range(w):
-            z = depth[i, j]
+            d = raw_depth[src, j]
+            # the depth buffer's value -> distance along the optical axis (perspective
+            # projection with near n and far f); 1 is the cleared value: nothing there
+            if d >= one:
+                z = np.float32(0.0)
+                dist = _NOTHING
+            else:
+                z = np.float32(2.0) * n * f / (f + n - (np.float32(2.0) * d - one) * (f - n))
+                dist = z * ray_norm[i, j]  # along the ray to what was hit
+            depth[i, j] = z
             hit = z > 0
-            dist = z * ray_norm[i, j] if hit else np.inf  # along the ray to what was hit
             ts = t_surf[i, j]
             through = ts < dist  # the ray meets the surface before what it hits
             if under_water:
                 path = ts if through else dist
             else:
-                path = dist - ts if through else 0.0
-            a = np.float32(np.exp(-path / att)) if path < np.inf else np.float32(0.0)
+                path = dist - ts if through else np.float32(0.0)
+            x = path * inv_att * fade_scale  # the fade, from the table
+            if x >= fade.size - 1:
+                a = np.float32(0.0)
+            else:
+                m = int(x)
+                a = fade[m] + (x - m) * (fade[m + 1] - fade[m])
             for k in range(3):
-                c = np.float32(rgb[i, j, k])
+                c = np.float32(rgb[src, j, k])
                 if under_water:
                     if through:  # what lies above, blurred by the surface
-                        c = surface[k] if not hit else opacity * surface[k] + (1 - opacity) * c
-                    val = a * c + (1 - a) * water[k]
+                        c = surface[k] if not hit else opacity * surface[k] + (one - opacity) * c
+                    val = a * c + (one - a) * water[k]
                 elif through:  # the water's fade, and a little sky reflected
-                    val = (1 - reflect) * (a * c + (1 - a) * water[k]) + reflect * sky[k]
+                    val = (one - reflect) * (a * c + (one - a) * water[k]) + reflect * sky[k]
                 else:
                     val = c if hit else sky[k]
-                out[i, j, k] = np.uint8(min(255.0, max(0.0, val + 0.5)))
-    return out
+                out[i, j, 2 - k] = np.uint8(min(np.float32(255.0),
+                                                max(np.float32(0.0), val + np.float32(0.5))))

@@ -27,7 +27,7 @@ from vision.errors import VisionError
 from vision.keypoints import SKELETON
 from vision.render import optics
 from vision.render.config import RenderConfig
-from vision.render.gl import offscreen_renderer, pyrender
+from vision.render.gl import offscreen_renderer, pyrender, set_multisample
 from vision.render.motion import Motion, box_surface
 from vision.render.scene import pool_meshes
 
@@ -136,7 +136,8 @@ class Renderer:
         self.canvas = optics.canvas_for(self.camera)
         self.water = optics.water_view(self.camera, self.canvas, cfg)
         self._pr = pyrender()
-        self._gl = offscreen_renderer(*self.canvas.size)
+        set_multisample(cfg.multisample)
+        self._gl = offscreen_renderer(*self.canvas.size, raw=True)
         self._scene = self._build_scene()
         self._templates = [box_surface(h, cfg.refraction_cell_m) for h in motion.box_half_size]
         self._groups = {}
@@ -228,13 +229,13 @@ class Renderer:
                 m = np.eye(4)
                 m[:3, 3] = p
                 self._scene.set_pose(node, m)
-        rgb, depth = self._gl.render(self._scene, flags=self._pr.RenderFlags.FLAT)
-        shaded = optics.shade(rgb, depth, self.water)
+        raw_rgb, raw_depth = self._gl.render(self._scene, flags=self._pr.RenderFlags.FLAT)
+        gl_cam = self._scene.main_camera_node.camera
+        shaded, depth = optics.shade(raw_rgb, raw_depth, self.water, gl_cam.znear, gl_cam.zfar)
         visible = self._visible(kp, apparent, dist, depth)
-        image = self.canvas.to_output(shaded)[:, :, ::-1]
-        depth_out = self.canvas.to_output(depth, nearest=True)
-        return RenderedFrame(float(t_s), np.ascontiguousarray(image), depth_out,
-                             cam.project(kp), visible)
+        return RenderedFrame(float(t_s), self.canvas.to_output(shaded),
+                             self.canvas.to_output(depth, nearest=True), cam.project(kp),
+                             visible)
 
     def _visible(self, kp: np.ndarray, apparent: np.ndarray, dist: np.ndarray,
                  depth: np.ndarray) -> np.ndarray:
