@@ -26,6 +26,7 @@ bench: $(STAMP)
 	$(PY) bench/fluid.py
 	$(PY) bench/swim.py
 	$(PY) bench/track.py
+	$(PY) bench/render.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache

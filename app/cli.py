@@ -25,10 +25,12 @@ log = logging.getLogger("strokelab")
 
 def _register_subcommands() -> None:
     from app.cli_calibrate import calibrate_app
+    from app.cli_render import render
     from app.cli_track import track
 
     app.add_typer(calibrate_app, name="calibrate")
     app.command()(track)
+    app.command()(render)
 
 
 class Fluid(StrEnum):
