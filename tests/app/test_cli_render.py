@@ -88,3 +88,20 @@ def test_bad_input_is_one_clear_line_and_no_output(run, trajectory, tmp_path):
     res = run(trajectory, "--camera", SIDE, "--out", tmp_path / "v.avi")
     assert res.exit_code == 2 and "is written as .mp4" in res.output
     assert sorted(p.name for p in tmp_path.iterdir()) == ["cam.toml", "foreign.npz"]
+
+
+def test_render_board_views_calibrate_back(run, tmp_path):
+    """`render board` writes views that `calibrate intrinsics` turns back into the camera."""
+    from vision.calibration import calibrate_intrinsics, load_board
+
+    board = sample_configs_dir() / "boards" / "checkerboard_10x7.yaml"
+    res = run("board", "--board", board, "--camera", SIDE, "--size", "960x540", "--views",
+              "12", "--out", tmp_path / "views", "--json")
+    assert res.exit_code == 0, res.output
+    assert json.loads(res.output) == {"views": 12, "folder": str(tmp_path / "views"),
+                                      "size": [960, 540]}
+    cal = calibrate_intrinsics(tmp_path / "views", load_board(board))
+    fx = load_camera(SIDE).K[0, 0] * 0.5
+    assert abs(cal.camera.K[0, 0] / fx - 1) < 0.005 and cal.rms_px < 0.5
+    res = run("board", "--camera", SIDE, "--out", tmp_path / "v2")
+    assert res.exit_code == 2 and "give the board with --board" in res.output

@@ -163,6 +163,10 @@ class Board:
                 gray, pattern, flags=cv2.CALIB_CB_NORMALIZE_IMAGE | cv2.CALIB_CB_ACCURACY)
             if not found:
                 return None
+            # It lists the corners from the other end than findChessboardCorners does (every
+            # one of 200 rendered views; tests/render/test_board.py): the board's pose would
+            # come out turned by 180 degrees. One order for both detectors:
+            corners = corners[::-1]
         return Detection(self.checkerboard_points.copy(), corners.reshape(-1, 2).astype(float))
 
     def _detect_charuco(self, gray: np.ndarray) -> Detection | None:
