@@ -14,7 +14,7 @@ $(STAMP): pyproject.toml constraints.txt apt-packages.txt scripts/setup.sh
 	@bash scripts/setup.sh
 
 run: $(STAMP)
-	$(VENV)/bin/strokelab simulate --style front_crawl --distance 25
+	$(VENV)/bin/strokelab demo --out out/demo
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .

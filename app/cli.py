@@ -25,12 +25,14 @@ log = logging.getLogger("strokelab")
 
 def _register_subcommands() -> None:
     from app.cli_calibrate import calibrate_app
+    from app.cli_demo import demo
     from app.cli_render import render
     from app.cli_track import track
 
     app.add_typer(calibrate_app, name="calibrate")
     app.command()(track)
     app.command()(render)
+    app.command()(demo)
 
 
 class Fluid(StrEnum):
@@ -58,15 +60,42 @@ def _configs(swimmer: Path | None, water: Path | None, voxels: int | None,
     return s, w
 
 
+class ModelKind(StrEnum):
+    swimmer = "swimmer"
+    marker_pose = "marker-pose"
+
+
 @app.command()
 def model(
-    out: Annotated[Path, typer.Option("--out", help="Where to write the MJCF.")],
+    what: Annotated[ModelKind, typer.Argument(
+        help="swimmer: the swimmer and pool as MJCF; marker-pose: the ONNX pose model that "
+             "finds rendered markers, with its model card (.yaml) beside it.")]
+    = ModelKind.swimmer,
+    out: Annotated[Path, typer.Option(
+        "--out", help="Where to write the MJCF (swimmer) or the .onnx (marker-pose).")] = ...,
     swimmer: SwimmerOpt = None,
     water: WaterOpt = None,
     joint_set: Annotated[str | None, typer.Option(
         "--joint-set", help="Joint set of the swimmer config [default: its joint_set].")] = None,
+    markers: Annotated[Path | None, typer.Option(
+        "--markers", help="marker-pose: the marker palette [default: "
+                          "sample_configs/markers.yaml].")] = None,
 ) -> None:
-    """Write the swimmer and pool as MJCF, to open in MuJoCo's own tools."""
+    """Write a model: the swimmer and pool as MJCF, to open in MuJoCo's own tools (default), or
+    the marker pose model (strokelab model marker-pose --out marker.onnx)."""
+    if what is ModelKind.marker_pose:
+        given = [f for f, v in (("--swimmer", swimmer), ("--water", water),
+                                ("--joint-set", joint_set)) if v is not None]
+        if given:
+            raise StrokelabError(f"{', '.join(given)}: only for the swimmer model, not "
+                                 "marker-pose")
+        from vision.pose.marker_model import write_marker_model
+
+        onnx_path, card_path = write_marker_model(out, markers)
+        typer.echo(f"wrote {onnx_path} (marker pose model) and {card_path} (its model card)")
+        return
+    if markers is not None:
+        raise StrokelabError("--markers: only for the marker-pose model")
     from sim.mjcf import to_xml
 
     s, w = _configs(swimmer, water, None, None)

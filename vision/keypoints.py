@@ -48,12 +48,15 @@ SKELETON: tuple[str, ...] = _load_skeleton()
 
 class Layout(Strict):
     """A model's keypoints in output order (``keypoints [K]``), ``auxiliary`` trailing points the
-    model emits that are not keypoints (dropped), and the map onto :data:`SKELETON`."""
+    model emits that are not keypoints (dropped), and the map onto :data:`SKELETON`.
+    ``by_count: false`` keeps a layout from being guessed from a model's keypoint count alone
+    (:func:`layout_for_count`): a card must name it."""
 
     name: str
     keypoints: list[str] = Field(min_length=1)
     auxiliary: int = Field(ge=0)
     skeleton: dict[str, str | list[str] | None]
+    by_count: bool = True
 
     def check(self) -> None:
         if len(set(self.keypoints)) != len(self.keypoints):
@@ -140,10 +143,11 @@ def load_layout(name_or_path: str | Path) -> Layout:
 
 
 def layout_for_count(k: int) -> Layout | None:
-    """The shipped layout whose model emits ``k`` points (K or K + auxiliary), if exactly one."""
+    """The shipped layout whose model emits ``k`` points (K or K + auxiliary), if exactly one;
+    layouts with ``by_count: false`` (skeleton18) are never guessed this way."""
     found = []
     for f in sorted(layouts_dir().glob("*.yaml")):
         lay = load_layout(f)
-        if k in (lay.size, lay.size + lay.auxiliary):
+        if lay.by_count and k in (lay.size, lay.size + lay.auxiliary):
             found.append(lay)
     return found[0] if len(found) == 1 else None

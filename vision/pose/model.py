@@ -161,7 +161,8 @@ def load_model(path: Path | str, card: Path | str | None = None) -> PoseModel:
         found = layout_for_count(k)
         if found is None:
             raise VisionError(f"{path}: a {adapter.format} model with {k} keypoints; no shipped "
-                              "layout has that many, name one with 'layout:' in the model card")
+                              "layout is picked by that count alone, name one with 'layout:' in "
+                              "the model card")
         layout = found
     if k not in (layout.size, layout.size + layout.auxiliary):
         raise VisionError(f"{path}: the model gives {k} keypoints but layout {layout.name!r} has "
