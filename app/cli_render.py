@@ -135,10 +135,9 @@ def run_render(trajectory: Path, camera_path: Path, out: Path, *, camera_name: s
 
 def run_render_board(board: Path, camera_path: Path, out: Path, *, views: int = 20,
                      camera_name: str | None = None, size: tuple[int, int] | None = None) -> dict:
-    from vision.render.board import render_board_views
-
     from vision.calibration.board import load_board
     from vision.camera import load_camera
+    from vision.render.board import render_board_views
     from vision.render.optics import scaled_camera
 
     camera = scaled_camera(load_camera(camera_path, camera_name), size)
