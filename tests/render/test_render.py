@@ -52,6 +52,9 @@ def swim():
 
 
 def _camera(name):
+    if name == "side_window_distorted":  # the window camera through a real, barrelled lens
+        return replace(_camera("side_window"), dist=np.array([-0.22, 0.06, 0.0008, -0.0005,
+                                                              0.0]))
     return load_camera(sample_configs_dir() / "cameras" / f"{name}.toml")
 
 
@@ -74,7 +77,7 @@ def _fermat_pixel(cam, p):
     return px.ravel()
 
 
-@pytest.mark.parametrize("name", ["side_window", "deck"])
+@pytest.mark.parametrize("name", ["side_window", "deck", "side_window_distorted"])
 def test_truth_is_the_sites_projected(swim, name):
     tr, motion, pool, cfg = swim
     with Renderer(_camera(name), motion, pool, cfg, size=SIZE) as r:
@@ -95,7 +98,7 @@ def test_truth_is_the_sites_projected(swim, name):
             assert frame.depth_m.shape == (SIZE[1], SIZE[0])
 
 
-@pytest.mark.parametrize("name", ["side_window", "deck"])
+@pytest.mark.parametrize("name", ["side_window", "deck", "side_window_distorted"])
 def test_markers_sit_on_the_truth(swim, name):
     """Each visible marker, found by its colour in the frame, is centred on its truth pixel
     within 1.5 px (markers whose disc is cut by another body part or a neighbour are left
