@@ -21,6 +21,7 @@ from typing import Annotated
 import numpy as np
 import typer
 
+from app.progress import one_line_errors
 from common.errors import StrokelabError
 from common.paths import sample_configs_dir
 
@@ -94,12 +95,9 @@ def demo(
     """Simulate, render, track and check: the whole pipeline on synthetic footage."""
     from app.cli_render import parse_size
 
-    try:
+    with one_line_errors():
         s = run_demo(out, distance, parse_size(size),
                      log=(lambda m: None) if as_json else (lambda m: typer.echo(f"... {m}")))
-    except StrokelabError as e:  # one line and exit code 2, as app.cli.main does
-        typer.echo(f"strokelab: error: {e}", err=True)
-        raise typer.Exit(2) from None
     if as_json:
         typer.echo(json.dumps({k: s[k] for k in SUMMARY_KEYS}))
         return

@@ -18,7 +18,7 @@ calibration board at varied known poses through the camera's lens: PNG views and
 from __future__ import annotations
 
 import json
-import sys
+import logging
 import time
 from pathlib import Path
 from typing import Annotated
@@ -26,7 +26,10 @@ from typing import Annotated
 import numpy as np
 import typer
 
+from app.progress import one_line_errors, with_progress
 from common.errors import StrokelabError
+
+log = logging.getLogger(__name__)
 
 SUMMARY_KEYS = ("frames", "fps", "size", "video", "truth", "camera", "visible_fraction",
                 "offset_m", "render_fps", "total_s")
@@ -120,6 +123,10 @@ def run_render(trajectory: Path, camera_path: Path, out: Path, *, camera_name: s
             kps[i], vis[i] = frame.keypoints_px, frame.visible
             if progress is not None:
                 progress(i + 1, len(times))
+    if not vis.any():
+        log.warning("no keypoint of the swim is visible from camera %s in any frame: the swim "
+                    "passes outside its view (--at-camera slides it to where the camera looks)",
+                    camera.name)
     truth = Track2D(times - times[0], kps, vis, SKELETON, source=out.name,
                     model="truth (rendered)", camera=camera.name)
     truth.save(truth_path)
@@ -170,15 +177,7 @@ def render(
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
 ) -> None:
     """Render a simulated swim as synthetic footage with ground truth, or board views."""
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeRemainingColumn,
-    )
-
-    try:
+    with one_line_errors():
         if what == "board":
             if board is None:
                 raise StrokelabError("render board: give the board with --board BOARD.yaml")
@@ -187,20 +186,10 @@ def render(
             typer.echo(json.dumps(s) if as_json else
                        f"wrote {s['views']} views of {board.name} and poses.json to {out}")
             return
-        kw = dict(camera_name=camera_name, markers=markers, fps=fps, size=parse_size(size),
-                  at_camera=at_camera, config=config)
-        if as_json or not sys.stderr.isatty():
-            s = run_render(Path(what), camera, out, **kw)
-        else:
-            with Progress(TextColumn(f"rendering {Path(what).name}"), BarColumn(),
-                          MofNCompleteColumn(), TimeRemainingColumn(), transient=True) as bar:
-                task = bar.add_task("render", total=None)
-                s = run_render(Path(what), camera, out, **kw,
-                               progress=lambda done, total: bar.update(task, completed=done,
-                                                                       total=total))
-    except StrokelabError as e:  # one line and exit code 2, as app.cli.main does
-        typer.echo(f"strokelab: error: {e}", err=True)
-        raise typer.Exit(2) from None
+        s = with_progress(f"rendering {Path(what).name}", lambda progress: run_render(
+            Path(what), camera, out, camera_name=camera_name, markers=markers, fps=fps,
+            size=parse_size(size), at_camera=at_camera, config=config, progress=progress),
+            quiet=as_json)
     if as_json:
         typer.echo(json.dumps({k: s[k] for k in SUMMARY_KEYS}))
         return

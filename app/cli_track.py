@@ -12,7 +12,6 @@ smooths; the Track2D is written as JSON. Printed: ``frames``, ``fps`` (the video
 from __future__ import annotations
 
 import json
-import sys
 import time
 from pathlib import Path
 from typing import Annotated
@@ -20,6 +19,7 @@ from typing import Annotated
 import numpy as np
 import typer
 
+from app.progress import one_line_errors, with_progress
 from common.errors import StrokelabError
 
 SUMMARY_KEYS = ("frames", "fps", "keypoints", "mean_score", "gaps_filled", "swaps_repaired",
@@ -104,29 +104,10 @@ def track(
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
 ) -> None:
     """Track one swimmer's joints through a video with an ONNX pose model."""
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeRemainingColumn,
-    )
-
-    try:
-        if as_json or not sys.stderr.isatty():
-            s = run_track(video, model, out, card=card, camera=camera, camera_name=camera_name,
-                          config=config)
-        else:
-            with Progress(TextColumn(f"tracking {video.name}"), BarColumn(),
-                          MofNCompleteColumn(), TimeRemainingColumn(), transient=True) as bar:
-                task = bar.add_task("track", total=None)
-                s = run_track(video, model, out, card=card, camera=camera,
-                              camera_name=camera_name, config=config,
-                              progress=lambda done, total: bar.update(task, completed=done,
-                                                                      total=total))
-    except StrokelabError as e:  # one line and exit code 2, as app.cli.main does
-        typer.echo(f"strokelab: error: {e}", err=True)
-        raise typer.Exit(2) from None
+    with one_line_errors():
+        s = with_progress(f"tracking {video.name}", lambda progress: run_track(
+            video, model, out, card=card, camera=camera, camera_name=camera_name,
+            config=config, progress=progress), quiet=as_json)
     if as_json:
         typer.echo(json.dumps({k: s[k] for k in SUMMARY_KEYS}))
         return
