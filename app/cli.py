@@ -18,6 +18,7 @@ from sim.config import SwimmerConfig, WaterConfig
 from sim.errors import StrokelabError
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
+                  rich_markup_mode=None,  # help texts say "[default: ...]" literally
                   help="strokelab: a physics-based reference swimmer and motion analysis for "
                        "swimming coaches and researchers.")
 log = logging.getLogger("strokelab")

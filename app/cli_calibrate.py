@@ -12,7 +12,7 @@ import typer
 from common.errors import StrokelabError
 
 calibrate_app = typer.Typer(add_completion=False, no_args_is_help=True,
-                            pretty_exceptions_enable=False,
+                            pretty_exceptions_enable=False, rich_markup_mode=None,
                             help="Calibrate cameras: intrinsics from a board, the pose in the "
                                  "pool from landmarks.")
 
