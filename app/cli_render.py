@@ -2,13 +2,13 @@
 calibration-board views.
 
 ``strokelab render TRAJECTORY --camera cam.toml --out video.mp4`` renders the swim (a
-Trajectory ``.npz`` from ``strokelab simulate --out``) through the camera and writes, all
-atomically: the MP4 (H.264, yuv420p, index at the front), ``video.truth.json`` (a Track2D of
+Trajectory ``.npz`` from ``strokelab simulate --out``) through the camera and writes
+the MP4 (H.264, yuv420p, index at the front), ``video.truth.json`` (a Track2D of
 the 18 keypoints projected by the camera, ``scores`` 1 where visible and 0 where hidden, out of
 frame or, for an underwater camera, above the surface) and ``video.camera.toml`` (the camera at
-the rendered size). The swimmer is placed on the centre line of the render config's lane;
-``--at-camera`` also slides the swim along the lane so that its middle passes the camera (the
-simulation's start position in the pool is arbitrary).
+the rendered size), each written atomically (the video first). The swimmer is placed on the
+centre line of the render config's lane; ``--at-camera`` also slides the swim along the lane so
+that its middle passes the camera (the simulation's start position in the pool is arbitrary).
 
 ``strokelab render board --board BOARD.yaml --camera cam.toml --views 20 --out DIR`` renders a
 calibration board at varied known poses through the camera's lens: PNG views and
@@ -70,9 +70,8 @@ def motion_from_trajectory(path: Path, pool, cfg, camera=None):
         raise StrokelabError(f"render config: lane {cfg.lane} does not exist in pool "
                              f"{pool.name} (lanes 0-{len(lanes) - 1})")
     offset = np.array([0.0, lanes[cfg.lane], 0.0])
-    if camera is not None:
-        head = tr.keypoints[:, tr.keypoint_names.index("head")]
-        middle_x = 0.5 * (head[0, 0] + head[-1, 0])
+    if camera is not None:  # the body's mean position along the lane, first and last sample
+        middle_x = 0.5 * (tr.keypoints[0, :, 0].mean() + tr.keypoints[-1, :, 0].mean())
         offset[0] = camera.position_m[0] - middle_x
     return Motion(tr.t, tr.box_names, tr.box_pos, tr.box_quat, tr.box_half_size,
                   tr.keypoint_names, tr.keypoints, offset), tr
@@ -104,6 +103,11 @@ def run_render(trajectory: Path, camera_path: Path, out: Path, *, camera_name: s
     pool = load_pool(cfg.pool)
     camera = load_camera(camera_path, camera_name)
     camera = scaled_camera(camera, size)
+    if camera.size[0] % 2 or camera.size[1] % 2:
+        raise StrokelabError(f"a {camera.size[0]}x{camera.size[1]} px video: H.264 in yuv420p "
+                             f"(what browsers play) needs an even width and height; give --size "
+                             f"{camera.size[0] + camera.size[0] % 2}x"
+                             f"{camera.size[1] + camera.size[1] % 2}")
     motion, _ = motion_from_trajectory(trajectory, pool, cfg, camera if at_camera else None)
     times = np.arange(motion.t[0], motion.t[-1] + 1e-9, 1.0 / fps)
     truth_path, camera_out = sidecar_paths(out)

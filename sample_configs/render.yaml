@@ -36,7 +36,8 @@ water:
 light:
   # Surfaces are lit by one distant light from above (the hall's lamps), this many degrees
   # above the horizon, coming from the -y side, plus ambient light: a surface's colour times
-  # ambient + (1 - ambient) max(0, cos(angle to the light)). Markers are unlit.
+  # ambient + (1 - ambient) |cos(angle to the light)|, both sides of a surface lit alike (pool
+  # planes are seen from inside). Markers are unlit.
   elevation_deg: 70.0
   ambient: 0.45
 
@@ -44,6 +45,8 @@ light:
 # of rendering on llvmpipe (CPU OpenGL); without, a 1280x720 frame renders at over 20 fps.
 multisample: 0
 
-# Box faces and pool planes are cut into cells this big, so that an air camera's refraction
-# (applied to vertices) bends them smoothly.
+# The swimmer's box faces are cut into cells this big (pool planes into 0.5 m cells), so that an
+# air camera's refraction, applied to vertices, bends them smoothly. A triangle that crosses
+# the surface is still bent only at its vertices: box edges at the waterline can be drawn up
+# to ~1.5 px off (walls 3-5 px) in the deck camera at 1280x720.
 refraction_cell_m: 0.08

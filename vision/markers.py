@@ -33,6 +33,10 @@ class MarkerPalette(Strict):
     colors_rgb: dict[str, tuple[Channel, Channel, Channel]]
 
     def check(self) -> None:
+        if self.radius_m >= self.pull_m:
+            raise Invalid(("radius_m",), f"{self.radius_m} m is not smaller than pull_m "
+                          f"({self.pull_m} m): a marker pulled toward the lens must stay in "
+                          "front of its own keypoint's body part")
         for name in self.colors_rgb:
             if name not in SKELETON:
                 raise Invalid(("colors_rgb", name), f"{name!r} is not a skeleton name; the names "

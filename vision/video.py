@@ -152,6 +152,16 @@ class Frame:
         return cv2.transform(cv2.merge(warped), _YUV_TO_BGR)
 
 
+#: FFmpeg's AVCOL_RANGE_JPEG: luma 0-255, not the 16-235 the plane path's matrix assumes.
+_FULL_RANGE = 2
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    """The decoder's buffers are shared with the frames it predicts from: never written."""
+    a.flags.writeable = False
+    return a
+
+
 def _not_a_video(path: Path) -> VisionError:
     return VisionError(f"{path}: cannot read this file as a video (not a video, or damaged or "
                        f"truncated so that its header is missing); give a video file that a "
@@ -198,6 +208,11 @@ class VideoReader:
             rate = stream.average_rate or stream.guessed_rate or stream.base_rate
             fps = float(rate) if rate else 0.0
             count = int(stream.frames or 0)
+            if count and stream.duration and stream.time_base and fps > 0:
+                # An edit list (a phone's trim, `ffmpeg -ss ... -c copy`) keeps samples it never
+                # shows: the frames played are the duration's, not the sample count.
+                shown = round(float(stream.duration * stream.time_base) * fps)
+                count = min(count, shown) if shown > 0 else count
             if count == 0:  # a raw stream (.h264) or a container without an index
                 log.info("%s: the video does not say how many frames it has", path)
             # The first frame tells the size as displayed (phones store a rotation). A file
@@ -264,12 +279,12 @@ class VideoReader:
         """A decoded frame's pixels for :class:`Frame`: 4:2:0 planes kept (``yuv``), anything
         else (or a rotated video) converted to ``bgr`` now."""
         rotation = self.info.rotation_deg
-        if (raw.format.name == "yuv420p" and rotation == 0
+        if (raw.format.name == "yuv420p" and rotation == 0 and raw.color_range != _FULL_RANGE
                 and raw.width % 2 == 0 and raw.height % 2 == 0):
             # Views of the decoder's buffers (kept alive by the arrays), rows padded to
             # line_size: no copy.
-            return {"yuv": tuple(np.frombuffer(p, np.uint8).reshape(p.height, p.line_size)
-                                 [:, :p.width] for p in raw.planes)}
+            return {"yuv": tuple(_read_only(np.frombuffer(p, np.uint8).reshape(
+                p.height, p.line_size)[:, :p.width]) for p in raw.planes)}
         bgr = raw.to_ndarray(format="bgr24")
         if rotation:
             bgr = cv2.rotate(bgr, _ROTATE[rotation])
@@ -325,9 +340,14 @@ class VideoReader:
         last_t = -np.inf
         use_pts = True
         index = 0
+        t_first = None  # times count from the first frame shown (streams may start at 3 s)
         self._source = self._prefetched() if self._prefetch else self._decoded()
         try:
             for pixels, t in self._source:
+                if t is not None and np.isfinite(t):
+                    if t_first is None:
+                        t_first = t
+                    t = t - t_first
                 if use_pts and not (t is not None and np.isfinite(t) and t > last_t):
                     if index > 0:
                         log.debug("%s: presentation times stop increasing at frame %d; using "

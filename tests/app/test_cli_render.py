@@ -105,3 +105,19 @@ def test_render_board_views_calibrate_back(run, tmp_path):
     assert abs(cal.camera.K[0, 0] / fx - 1) < 0.005 and cal.rms_px < 0.5
     res = run("board", "--camera", SIDE, "--out", tmp_path / "v2")
     assert res.exit_code == 2 and "give the board with --board" in res.output
+
+
+def test_odd_size_and_a_water_camera_above_water_are_refused(run, trajectory, tmp_path):
+    from dataclasses import replace
+
+    from vision.camera import save_cameras
+
+    res = run(trajectory, "--camera", SIDE, "--size", "641x361", "--out", tmp_path / "v.mp4")
+    assert res.exit_code == 2 and "needs an even width and height; give --size 642x362" in \
+        res.output
+    deck = load_camera(sample_configs_dir() / "cameras" / "deck.toml")
+    wet = tmp_path / "wet.toml"
+    save_cameras(wet, [replace(deck, medium="water")])
+    res = run(trajectory, "--camera", wet, "--out", tmp_path / "v.mp4")
+    assert res.exit_code == 2 and "is in water but its centre is at z = 3.000 m" in res.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["wet.toml"]

@@ -131,6 +131,7 @@ def test_palette_has_every_skeleton_colour_in_skeleton_order():
     ("  neck: [0, 255, 255]", "  neck: [255, 0, 0]", r"colors_rgb\.neck: the same colour as head"),
     ("radius_m: 0.035", "radius_m: 0", r"radius_m: Input should be greater than 0"),
     ("pull_m: 0.15", "pull_m: -0.1", r"pull_m: Input should be greater than 0"),
+    ("radius_m: 0.035", "radius_m: 0.2", r"radius_m: 0.2 m is not smaller than pull_m"),
 ])
 def test_a_bad_palette_is_rejected_with_file_and_line(edited_config, old, new, message):
     path, line = edited_config("markers.yaml", old, new)

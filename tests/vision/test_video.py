@@ -287,3 +287,33 @@ def test_plane_colour_map_is_opencvs_bt601_conversion():
 
     mine = cv2.transform(cv2.merge([y, up(u), up(v)]), _YUV_TO_BGR)
     assert np.abs(mine.astype(int) - ref).max() <= 1
+
+
+def test_trimmed_and_offset_videos_read_as_players_show_them(tmp_path):
+    """A trim by edit list (phones, `ffmpeg -ss ... -c copy`) declares samples it never shows:
+    not an error, and the count is what plays; a stream starting at 3 s reads from t = 0."""
+    import subprocess
+
+    import imageio_ffmpeg
+
+    ff = imageio_ffmpeg.get_ffmpeg_exe()
+    src = write_video(tmp_path / "a.mp4", [_frame(i) for i in range(20)], 25.0)
+    trim, late = tmp_path / "trim.mp4", tmp_path / "late.mp4"
+    subprocess.run([ff, "-v", "error", "-ss", "0.3", "-i", str(src), "-c", "copy", str(trim)],
+                   check=True)
+    subprocess.run([ff, "-v", "error", "-i", str(src), "-c", "copy", "-output_ts_offset", "3",
+                    str(late)], check=True)
+    with open_video(trim) as r:
+        t, images = r.read_all()
+    assert r.info.frame_count == len(images) == 12
+    assert t[0] == 0.0
+    with open_video(late) as r:
+        t, images = r.read_all()
+    assert len(images) == 20
+    np.testing.assert_allclose(t, np.arange(20) / 25.0, atol=1e-6)
+
+
+def test_decoded_planes_are_read_only(video):
+    frame = next(iter(open_video(video)))
+    with pytest.raises(ValueError, match="read-only"):
+        frame.yuv[0][0, 0] = 0

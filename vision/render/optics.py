@@ -31,6 +31,9 @@ from vision.errors import VisionError
 from vision.render.config import RenderConfig
 
 MAX_CANVAS_SCALE = 2.0  # a lens whose ideal image needs a larger canvas is refused
+#: "Never" as a distance (m): where a ray hits nothing, or never reaches the surface. Finite,
+#: because the shading kernel is compiled with fastmath (which may assume no infinities).
+_NOTHING = np.float32(1e30)
 
 
 def scaled_camera(camera: Camera, size: tuple[int, int] | None) -> Camera:
@@ -113,7 +116,7 @@ def canvas_for(camera: Camera) -> Canvas:
 @dataclass(frozen=True)
 class WaterView:
     """Per canvas pixel: ``ray_norm [h,w]`` (distance along the ray per metre of depth z) and
-    ``t_surface [h,w]`` (m along the ray to the water surface; inf where it never gets there),
+    ``t_surface [h,w]`` (m along the ray to the water surface; 1e30 where it never gets there),
     and the shading constants."""
 
     ray_norm: np.ndarray
@@ -137,7 +140,7 @@ def water_view(camera: Camera, canvas: Canvas, cfg: RenderConfig) -> WaterView:
     cz = camera.position_m[2]
     with np.errstate(divide="ignore", invalid="ignore"):
         t = -cz / d[..., 2]
-    t = np.where(np.isfinite(t) & (t > 0), t, np.inf)
+    t = np.where(np.isfinite(t) & (t > 0), t, _NOTHING)  # finite: the kernel uses fastmath
     c = cfg.colors
     return WaterView(norm.astype(np.float32), t.astype(np.float32), bool(cz < 0),
                      np.array(c.water, np.float32), np.array(c.sky, np.float32),
@@ -165,9 +168,6 @@ def shade(raw_rgb: np.ndarray, raw_depth: np.ndarray, view: WaterView, znear: fl
            np.float32(1.0 / view.attenuation_m), np.float32(view.surface_opacity),
            np.float32(view.reflectance), _FADE, np.float32(FADE_STEPS / FADE_MAX), out, depth)
     return out, depth
-
-
-_NOTHING = np.float32(1e30)  # the distance of a pixel where nothing was hit
 
 
 @numba.njit(cache=True, nogil=True, parallel=True, fastmath=True)

@@ -11,7 +11,8 @@ included) and whether it is visible: inside the image, in front of the lens, not
 the surface from below (an underwater camera sees the world above as a bright blur), and not
 hidden: nothing lies more than the palette's ``pull_m`` in front of it along its ray (keypoints
 sit inside the body, at joint centres). Markers are spheres drawn ``pull_m`` toward the lens
-along that ray, so a marker shows exactly when its keypoint is visible, centred on its pixel.
+along that ray, so a marker shows, centred on its pixel, when its keypoint is visible (unless a
+surface lies within the sphere's own radius in front of it: then it shows in part).
 """
 
 from __future__ import annotations
@@ -38,9 +39,12 @@ log = logging.getLogger(__name__)
 #: colour exactly. Its lit shader costs four times as much on llvmpipe (208 against 49 ms for a
 #: 1280x720 pool frame).
 _FLIP_YZ = np.diag([1.0, -1.0, -1.0])
-#: Beyond pull_m, how much nearer than its keypoint a surface may be before the keypoint counts
-#: as hidden: a marker's radius and a little more (m).
-VISIBILITY_MARGIN_M = 0.06
+#: Beyond pull_m and a marker's radius, how much nearer than its keypoint a surface may be
+#: before the keypoint counts as hidden (m): the depth buffer's resolution, and the sphere's
+#: facets.
+VISIBILITY_MARGIN_M = 0.025
+#: pull_m and radius_m when no markers are drawn: the sample palette's.
+DEFAULT_PULL_M, DEFAULT_RADIUS_M = 0.15, 0.035
 
 
 @dataclass(frozen=True)
@@ -125,7 +129,8 @@ class Renderer:
                  size: tuple[int, int] | None = None, markers=None):
         self.camera = optics.scaled_camera(camera, size)
         self.motion, self.pool, self.cfg, self.markers = motion, pool, cfg, markers
-        self.pull_m = float(markers.pull_m) if markers is not None else 0.15
+        self.pull_m = float(markers.pull_m) if markers is not None else DEFAULT_PULL_M
+        self.radius_m = float(markers.radius_m) if markers is not None else DEFAULT_RADIUS_M
         missing = [n for n in SKELETON if n not in motion.keypoint_names]
         if missing:
             raise VisionError(f"the motion has no keypoints {', '.join(missing)}; a strokelab "
@@ -133,6 +138,11 @@ class Renderer:
         self._kp_index = np.array([motion.keypoint_names.index(n) for n in SKELETON])
         if self.camera.medium == "air":
             self.camera._eye_above_water()  # a clear error for an air camera under water
+        elif self.camera.position_m[2] >= 0:
+            raise VisionError(f"camera {self.camera.name!r} is in water but its centre is at "
+                              f"z = {self.camera.position_m[2]:.3f} m, above the surface: set "
+                              "medium = \"air\" or fix its pose")
+        self._znear = near_plane_m(self.camera, pool)  # checked before any EGL context exists
         self.canvas = optics.canvas_for(self.camera)
         self.water = optics.water_view(self.camera, self.canvas, cfg)
         self._pr = pyrender()
@@ -182,7 +192,7 @@ class Renderer:
         K = self.canvas.K
         # GL puts pixel centres at half-integers, OpenCV at integers: half a pixel more.
         cam = pr.IntrinsicsCamera(K[0, 0], K[1, 1], K[0, 2] + 0.5, K[1, 2] + 0.5,
-                                  znear=near_plane_m(self.camera, self.pool), zfar=200.0)
+                                  znear=self._znear, zfar=200.0)
         scene.add(cam, pose=gl_camera_pose(self.camera))
         return scene
 
@@ -259,7 +269,7 @@ class Renderer:
             # Hidden when what the pixel shows lies more than pull_m (+ a marker's radius and
             # a margin) in front of the keypoint along its ray; depth z scales with distance
             # along the ray, so compare z against z_k (1 - reach / distance_k).
-            reach = self.pull_m + VISIBILITY_MARGIN_M
+            reach = self.pull_m + self.radius_m + VISIBILITY_MARGIN_M
             d = depth[i, j]
             ok[k] = d == 0 or d >= z[k] * (1 - reach / max(dist[k], 1e-9))
         return ok
