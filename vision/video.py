@@ -143,13 +143,45 @@ class Frame:
             return cv2.warpAffine(self.image, A, (w_out, h_out), flags=cv2.INTER_LINEAR,
                                   borderMode=cv2.BORDER_CONSTANT, borderValue=(pad_value,) * 3)
         # Each plane straight to the output size (chroma upsampled bilinearly on the way),
-        # then one affine colour map per output pixel.
-        pad = _yuv_of_grey(pad_value)
-        Ac = np.asarray(A, float) @ _CHROMA_TO_LUMA
-        warped = [cv2.warpAffine(plane, M, (w_out, h_out), flags=cv2.INTER_LINEAR,
-                                 borderMode=cv2.BORDER_CONSTANT, borderValue=value)
-                  for plane, M, value in zip(self.yuv, (A, Ac, Ac), pad, strict=True)]
-        return cv2.transform(cv2.merge(warped), _YUV_TO_BGR)
+        # then one affine colour map per output pixel. Chroma samples sit half a pixel inside
+        # the luma edge, so chroma is extended by its edge value (a constant border would fade
+        # the frame's outermost pixels toward grey); outside the frame, the pad is set after.
+        y_pad, u_pad, v_pad = _yuv_of_grey(pad_value)
+        A = np.asarray(A, float)
+        Ac = A @ _CHROMA_TO_LUMA
+        size = (w_out, h_out)
+        Y, U, V = self.yuv
+        y = cv2.warpAffine(Y, A, size, flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
+                           borderValue=y_pad)
+        u, v = (cv2.warpAffine(c, Ac, size, flags=cv2.INTER_LINEAR,
+                               borderMode=cv2.BORDER_REPLICATE) for c in (U, V))
+        out = cv2.transform(cv2.merge([y, u, v]), _YUV_TO_BGR)
+        outside = _outside(A, self.size, size)
+        if outside is not None:
+            grey = cv2.transform(np.array([[[y_pad, u_pad, v_pad]]], np.float32), _YUV_TO_BGR)
+            out[outside] = np.clip(np.rint(grey[0, 0]), 0, 255).astype(np.uint8)
+        return out
+
+
+def _outside(A: np.ndarray, frame_size: tuple[int, int], size: tuple[int, int]
+             ) -> np.ndarray | None:
+    """[h,w] bool: output pixels whose source lies beyond the frame's edge pixels (None when
+    the whole output comes from inside the frame, the usual case for a crop)."""
+    w, h = size
+    W, H = frame_size
+    Ainv = cv2.invertAffineTransform(A)
+    corners = np.array([[0, 0], [w - 1, 0], [0, h - 1], [w - 1, h - 1]], float)
+    src = corners @ Ainv[:, :2].T + Ainv[:, 2]
+    if (src >= -0.5).all() and (src[:, 0] <= W - 0.5).all() and (src[:, 1] <= H - 0.5).all():
+        return None
+    x = np.arange(w) * Ainv[0, 0] + Ainv[0, 2]  # A has no rotation or shear (crop.py)
+    yy = np.arange(h) * Ainv[1, 1] + Ainv[1, 2]
+    if abs(Ainv[0, 1]) > 1e-12 or abs(Ainv[1, 0]) > 1e-12:
+        gx, gy = np.meshgrid(np.arange(w), np.arange(h))
+        sx = Ainv[0, 0] * gx + Ainv[0, 1] * gy + Ainv[0, 2]
+        sy = Ainv[1, 0] * gx + Ainv[1, 1] * gy + Ainv[1, 2]
+        return (sx < -0.5) | (sx > W - 0.5) | (sy < -0.5) | (sy > H - 0.5)
+    return ((x < -0.5) | (x > W - 0.5))[None, :] | ((yy < -0.5) | (yy > H - 0.5))[:, None]
 
 
 #: FFmpeg's AVCOL_RANGE_JPEG: luma 0-255, not the 16-235 the plane path's matrix assumes.

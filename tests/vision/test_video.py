@@ -317,3 +317,16 @@ def test_decoded_planes_are_read_only(video):
     frame = next(iter(open_video(video)))
     with pytest.raises(ValueError, match="read-only"):
         frame.yuv[0][0, 0] = 0
+
+
+def test_frame_edges_keep_their_colour_in_the_plane_warp(tmp_path):
+    """Chroma samples sit half a pixel inside the frame's edge: the plane warp extends them
+    rather than fading the outermost pixels toward grey; outside the frame it pads grey."""
+    red = np.full((64, 96, 3), (40, 40, 236), np.uint8)
+    frame = next(iter(open_video(write_video(tmp_path / "red.mp4", [red, red], 25.0, crf=0))))
+    same = frame.warp(np.array([[1.0, 0, 0], [0, 1.0, 0]]), (96, 64), 114.0)
+    for y, x in ((0, 0), (0, 95), (63, 0), (63, 95), (0, 40), (30, 0)):
+        assert np.abs(same[y, x].astype(int) - (40, 40, 236)).max() <= 2, (y, x)
+    shrunk = frame.warp(np.array([[0.5, 0, 20.0], [0, 0.5, 10.0]]), (96, 64), 114.0)
+    assert np.abs(shrunk[2, 2].astype(int) - 114).max() <= 1
+    assert np.abs(shrunk[12, 22].astype(int) - (40, 40, 236)).max() <= 2
