@@ -22,6 +22,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from steal import StealMeter
 
 from common.files import atomic_write_text
 from common.paths import sample_configs_dir
@@ -37,6 +38,28 @@ TARGET_FPS = 20.0
 SIZES = ((640, 480), (1280, 720))
 
 
+def measure(tr, name: str, pool, cfg, palette, size: tuple[int, int], args) -> dict:
+    """Best-of-repeats frames per second of one camera, marker setting and size."""
+    camera = load_camera(sample_configs_dir() / "cameras" / f"{name}.toml")
+    offset = np.array([camera.position_m[0] - tr.keypoints[:, :, 0].mean(),
+                       lane_centres_y(pool)[cfg.lane], 0.0])
+    motion = Motion(tr.t, tr.box_names, tr.box_pos, tr.box_quat, tr.box_half_size,
+                    tr.keypoint_names, tr.keypoints, offset)
+    times = np.linspace(0.5, 3.5, args.frames)
+    with Renderer(camera, motion, pool, cfg, size=size, markers=palette) as r:
+        r.render(times[0])  # warm: GL buffers, numba kernels
+        best = np.inf
+        for _ in range(args.repeats):
+            t0 = time.perf_counter()
+            for t in times:
+                r.render(t)
+            best = min(best, time.perf_counter() - t0)
+    fps = args.frames / best
+    print(f"{name:12} {'yes' if palette else 'no':>7} {size[0]:>4}x{size[1]:<4} {fps:7.1f}")
+    return {"camera": name, "markers": palette is not None, "size": list(size), "fps": fps,
+            "ms_per_frame": 1e3 / fps}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=60)
@@ -46,43 +69,24 @@ def main() -> None:
     cfg = load_render_config()
     pool = load_pool(cfg.pool)
     palette = load_palette()
-    rows = []
     print(f"strokelab render bench: frames per second, best of {args.repeats} x {args.frames} "
           f"frames, {os.cpu_count()} cores, multisample {cfg.multisample}")
     print(f"{'camera':12} {'markers':>7} {'size':>9} {'fps':>7}")
-    for name in ("side_window", "deck"):
-        camera = load_camera(sample_configs_dir() / "cameras" / f"{name}.toml")
-        head = tr.keypoints[:, tr.keypoint_names.index("head")]
-        offset = np.array([camera.position_m[0] - head[:, 0].mean(),
-                           lane_centres_y(pool)[cfg.lane], 0.0])
-        motion = Motion(tr.t, tr.box_names, tr.box_pos, tr.box_quat, tr.box_half_size,
-                        tr.keypoint_names, tr.keypoints, offset)
-        times = np.linspace(0.5, 3.5, args.frames)
-        for markers in (False, True):
-            for size in SIZES:
-                with Renderer(camera, motion, pool, cfg, size=size,
-                              markers=palette if markers else None) as r:
-                    r.render(times[0])  # warm: GL buffers, numba kernels
-                    best = np.inf
-                    for _ in range(args.repeats):
-                        t0 = time.perf_counter()
-                        for t in times:
-                            r.render(t)
-                        best = min(best, time.perf_counter() - t0)
-                fps = args.frames / best
-                rows.append({"camera": name, "markers": markers, "size": list(size),
-                             "fps": fps, "ms_per_frame": 1e3 / fps})
-                print(f"{name:12} {'yes' if markers else 'no':>7} {size[0]:>4}x{size[1]:<4} "
-                      f"{fps:7.1f}")
+    with StealMeter() as meter:
+        rows = [measure(tr, name, pool, cfg, palette if markers else None, size, args)
+                for name in ("side_window", "deck") for markers in (False, True)
+                for size in SIZES]
     hd = [r["fps"] for r in rows if r["size"] == [1280, 720]]
     met = min(hd) >= TARGET_FPS
     print(f"slowest at 1280x720: {min(hd):.1f} fps, target >= {TARGET_FPS:g}: "
           f"{'met' if met else 'NOT met'}")
+    print(meter.line())
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     atomic_write_text(RESULTS, json.dumps({
         "command": f"python bench/render.py --frames {args.frames} --repeats {args.repeats}",
         "machine": platform.machine(), "cpus": os.cpu_count(),
-        "multisample": cfg.multisample, "rows": rows, "target_fps_1280x720": TARGET_FPS,
+        "multisample": cfg.multisample, "cpu_steal_fraction": meter.fraction, "rows": rows,
+        "target_fps_1280x720": TARGET_FPS,
         "target_met": met}, indent=2) + "\n")
     print(f"wrote {RESULTS}")
 

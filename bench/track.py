@@ -31,6 +31,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 import onnx
+from steal import StealMeter
 
 from common.files import atomic_write_text
 from vision.keypoints import SKELETON
@@ -143,17 +144,6 @@ def time_tracking(frames: int, repeats: int) -> float:
     return best
 
 
-def cpu_ticks() -> np.ndarray | None:
-    """The machine's CPU time counters (/proc/stat: user nice system idle iowait irq softirq
-    steal), or None off Linux; their change over the run gives the share stolen by the
-    hypervisor, which slows every figure here."""
-    try:
-        with open("/proc/stat") as f:
-            return np.array(f.readline().split()[1:9], dtype=float)
-    except OSError:
-        return None
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=300,
@@ -162,17 +152,14 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=3, help="best of this many runs")
     args = ap.parse_args()
     cv2.setNumThreads(os.cpu_count() or 1)
-    ticks0 = cpu_ticks()
-    with tempfile.TemporaryDirectory(prefix="strokelab_bench_") as d:
+    with StealMeter() as meter, tempfile.TemporaryDirectory(prefix="strokelab_bench_") as d:
         clip = Path(d) / "clip_1080p.mp4"
         make_video(clip, args.frames)
         decode = time_decode(clip, args.repeats)
         pose = time_pose(clip, Path(d))
+        track_ms = time_tracking(args.track_frames, args.repeats)
     n = decode["frames"]
-    track_ms = time_tracking(args.track_frames, args.repeats)
-    ticks1 = cpu_ticks()
-    steal = (float((ticks1 - ticks0)[7] / max((ticks1 - ticks0).sum(), 1))
-             if ticks0 is not None else None)
+    steal = meter.fraction
     stages = {"decode": decode["read"]}
     stages["pose preprocess"] = pose["preprocess"]
     stages["pose decode"] = pose["decode"]
@@ -190,9 +177,7 @@ def main() -> None:
           f"{decode['open_ms'] / minute:.3f} ms per frame of a one-minute clip)")
     print(f"(for reference, not counted: decode and whole-frame BGR {decode['read_bgr']:.3f} ms; "
           f"OpenCV's VideoCapture.read {decode['opencv_read_bgr']:.3f} ms)")
-    if steal is not None:
-        print(f"(CPU time taken by the hypervisor during the run: {100 * steal:.0f}%; figures "
-              f"from a contended machine are slower)")
+    print(meter.line())
     print(f"(the tiny model's own inference, not counted: {pose['infer_tiny_model']:.3f} ms)")
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     atomic_write_text(RESULTS, json.dumps({

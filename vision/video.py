@@ -156,32 +156,32 @@ class Frame:
         u, v = (cv2.warpAffine(c, Ac, size, flags=cv2.INTER_LINEAR,
                                borderMode=cv2.BORDER_REPLICATE) for c in (U, V))
         out = cv2.transform(cv2.merge([y, u, v]), _YUV_TO_BGR)
-        outside = _outside(A, self.size, size)
-        if outside is not None:
+        bands = _inside_bands(A, self.size, size)
+        if bands is not None:  # some of the output lies beyond the frame: grey there
             grey = cv2.transform(np.array([[[y_pad, u_pad, v_pad]]], np.float32), _YUV_TO_BGR)
-            out[outside] = np.clip(np.rint(grey[0, 0]), 0, 255).astype(np.uint8)
+            grey = np.clip(np.rint(grey[0, 0]), 0, 255).astype(np.uint8)
+            (r0, r1), (c0, c1) = bands
+            out[:r0], out[r1:], out[:, :c0], out[:, c1:] = grey, grey, grey, grey
         return out
 
 
-def _outside(A: np.ndarray, frame_size: tuple[int, int], size: tuple[int, int]
-             ) -> np.ndarray | None:
-    """[h,w] bool: output pixels whose source lies beyond the frame's edge pixels (None when
-    the whole output comes from inside the frame, the usual case for a crop)."""
+def _inside_bands(A: np.ndarray, frame_size: tuple[int, int], size: tuple[int, int]
+                  ) -> tuple[tuple[int, int], tuple[int, int]] | None:
+    """The output rows r0:r1 and columns c0:c1 whose source lies within the frame (its edge
+    pixels' outer edges), for ``A`` without rotation or shear (as :mod:`vision.pose.crop`
+    makes them); None when the whole output comes from inside the frame."""
+    if abs(A[0, 1]) > 1e-12 or abs(A[1, 0]) > 1e-12:
+        raise ValueError("Frame.warp takes an affine map without rotation or shear")
     w, h = size
     W, H = frame_size
-    Ainv = cv2.invertAffineTransform(A)
-    corners = np.array([[0, 0], [w - 1, 0], [0, h - 1], [w - 1, h - 1]], float)
-    src = corners @ Ainv[:, :2].T + Ainv[:, 2]
-    if (src >= -0.5).all() and (src[:, 0] <= W - 0.5).all() and (src[:, 1] <= H - 0.5).all():
+    # source x of output column j: (j - A[0,2]) / A[0,0]; inside while -0.5 <= x <= W - 0.5
+    lo_c, hi_c = sorted(((-0.5) * A[0, 0] + A[0, 2], (W - 0.5) * A[0, 0] + A[0, 2]))
+    lo_r, hi_r = sorted(((-0.5) * A[1, 1] + A[1, 2], (H - 0.5) * A[1, 1] + A[1, 2]))
+    c0, c1 = max(0, int(np.ceil(lo_c))), min(w, int(np.floor(hi_c)) + 1)
+    r0, r1 = max(0, int(np.ceil(lo_r))), min(h, int(np.floor(hi_r)) + 1)
+    if (c0, c1, r0, r1) == (0, w, 0, h):
         return None
-    x = np.arange(w) * Ainv[0, 0] + Ainv[0, 2]  # A has no rotation or shear (crop.py)
-    yy = np.arange(h) * Ainv[1, 1] + Ainv[1, 2]
-    if abs(Ainv[0, 1]) > 1e-12 or abs(Ainv[1, 0]) > 1e-12:
-        gx, gy = np.meshgrid(np.arange(w), np.arange(h))
-        sx = Ainv[0, 0] * gx + Ainv[0, 1] * gy + Ainv[0, 2]
-        sy = Ainv[1, 0] * gx + Ainv[1, 1] * gy + Ainv[1, 2]
-        return (sx < -0.5) | (sx > W - 0.5) | (sy < -0.5) | (sy > H - 0.5)
-    return ((x < -0.5) | (x > W - 0.5))[None, :] | ((yy < -0.5) | (yy > H - 0.5))[:, None]
+    return (r0, max(r0, r1)), (c0, max(c0, c1))
 
 
 #: FFmpeg's AVCOL_RANGE_JPEG: luma 0-255, not the 16-235 the plane path's matrix assumes.
