@@ -149,20 +149,32 @@ class Renderer:
         set_multisample(cfg.multisample)
         self._gl = offscreen_renderer(*self.canvas.size, raw=True)
         self._scene = self._build_scene()
-        self._templates = [box_surface(h, cfg.refraction_cell_m) for h in motion.box_half_size]
-        self._groups = {}
-        for b, name in enumerate(motion.box_names):
-            self._groups.setdefault(_box_colour(name, cfg), []).append(b)
-        self._material = self._white()
-        self._swimmer_node = None
-        self._marker_nodes = []
+        # What moves is drawn as one primitive a frame (pyrender's per-primitive overhead in
+        # Python is ~0.7 ms): every box's cells, then every marker's sphere.
+        templates = [box_surface(h, cfg.refraction_cell_m) for h in motion.box_half_size]
+        self._box_verts = [t[0] for t in templates]
+        self._box_normals = [t[2] for t in templates]
+        self._box_rgb = np.concatenate([np.broadcast_to(_box_colour(n, cfg), (len(t[0]), 3))
+                                        for n, t in zip(motion.box_names, templates,
+                                                        strict=True)])
+        faces, base = [], 0
+        for v, f, _ in templates:
+            faces.append(f + base)
+            base += len(v)
+        self._sphere = None
         if markers is not None:
-            sphere = _icosphere(float(markers.radius_m))
-            for name in SKELETON:
-                mat = self._pr.MetallicRoughnessMaterial(
-                    baseColorFactor=[*(np.array(markers.colors_rgb[name]) / 255.0), 1.0])
-                prim = self._pr.Primitive(positions=sphere[0], indices=sphere[1], material=mat)
-                self._marker_nodes.append(self._scene.add(self._pr.Mesh([prim])))
+            sv, sf, _ = _icosphere(float(markers.radius_m))
+            self._sphere = sv
+            for _ in SKELETON:
+                faces.append(sf + base)
+                base += len(sv)
+            rgb = np.repeat(np.array([markers.colors_rgb[n] for n in SKELETON], float) / 255.0,
+                            len(sv), axis=0)
+            self._marker_rgba = np.concatenate([rgb, np.ones((len(rgb), 1))], axis=1).astype(
+                np.float32)
+        self._faces = np.concatenate(faces).astype(np.uint32)
+        self._material = self._white()
+        self._moving_node = None
 
     def close(self) -> None:
         if self._gl is not None:
@@ -184,11 +196,15 @@ class Renderer:
     def _build_scene(self):
         pr = self._pr
         scene = pr.Scene(bg_color=[0.0, 0.0, 0.0, 1.0])
-        prims = [pr.Primitive(
-            positions=optics.apparent_points(self.camera, p.vertices).astype(np.float32),
-            indices=p.faces.astype(np.uint32), color_0=lit_colours(p.rgb, p.normals, self.cfg),
-            material=self._white()) for p in pool_meshes(self.pool, self.cfg)]
-        scene.add(pr.Mesh(prims))
+        parts = pool_meshes(self.pool, self.cfg)
+        starts = np.cumsum([0] + [len(p.vertices) for p in parts])
+        scene.add(pr.Mesh([pr.Primitive(
+            positions=optics.apparent_points(self.camera, np.concatenate(
+                [p.vertices for p in parts])).astype(np.float32),
+            indices=np.concatenate([p.faces + s for p, s in zip(parts, starts,
+                                                                 strict=False)]).astype(np.uint32),
+            color_0=np.concatenate([lit_colours(p.rgb, p.normals, self.cfg) for p in parts]),
+            material=self._white())]))
         K = self.canvas.K
         # GL puts pixel centres at half-integers, OpenCV at integers: half a pixel more.
         cam = pr.IntrinsicsCamera(K[0, 0], K[1, 1], K[0, 2] + 0.5, K[1, 2] + 0.5,
@@ -196,24 +212,23 @@ class Renderer:
         scene.add(cam, pose=gl_camera_pose(self.camera))
         return scene
 
-    def _pose_swimmer(self, pose) -> None:
-        prims = []
-        for rgb, boxes in self._groups.items():
-            verts, faces, normals, base = [], [], [], 0
-            for b in boxes:
-                v, f, n = self._templates[b]
-                verts.append(v @ pose.rot[b].T + pose.pos[b])
-                normals.append(n @ pose.rot[b].T)
-                faces.append(f + base)
-                base += len(v)
-            v = optics.apparent_points(self.camera, np.concatenate(verts))
-            prims.append(self._pr.Primitive(
-                positions=v.astype(np.float32), indices=np.concatenate(faces).astype(np.uint32),
-                color_0=lit_colours(rgb, np.concatenate(normals), self.cfg),
-                material=self._material))
-        if self._swimmer_node is not None:
-            self._scene.remove_node(self._swimmer_node)
-        self._swimmer_node = self._scene.add(self._pr.Mesh(prims))
+    def _pose_moving(self, pose, marker_centres: np.ndarray | None) -> None:
+        """The swimmer's boxes at ``pose`` and the markers at ``marker_centres [18,3]`` (pool
+        frame, already where the straight-ray pinhole must draw them) as one primitive."""
+        verts = [v @ pose.rot[b].T + pose.pos[b] for b, v in enumerate(self._box_verts)]
+        normals = np.concatenate([n @ pose.rot[b].T for b, n in enumerate(self._box_normals)])
+        boxes = optics.apparent_points(self.camera, np.concatenate(verts))
+        positions = [boxes]
+        colours = [lit_colours(self._box_rgb, normals, self.cfg)]
+        if self._sphere is not None:
+            positions.append((self._sphere[None] + marker_centres[:, None]).reshape(-1, 3))
+            colours.append(self._marker_rgba)
+        prim = self._pr.Primitive(positions=np.concatenate(positions).astype(np.float32),
+                                  indices=self._faces, color_0=np.concatenate(colours),
+                                  material=self._material)
+        if self._moving_node is not None:
+            self._scene.remove_node(self._moving_node)
+        self._moving_node = self._scene.add(self._pr.Mesh([prim]))
 
     # --- frames --------------------------------------------------------------------------
 
@@ -227,18 +242,13 @@ class Renderer:
             raise VisionError("this Renderer is closed")
         pose = self.motion.at(t_s)
         kp = pose.keypoints[self._kp_index]
-        self._pose_swimmer(pose)
         cam = self.camera
         apparent = optics.apparent_points(cam, kp)
         eye = cam.position_m
         to_kp = apparent - eye
         dist = np.linalg.norm(to_kp, axis=1)
-        if self._marker_nodes:
-            pulled = eye + to_kp * (1 - self.pull_m / np.maximum(dist, 1e-9))[:, None]
-            for node, p in zip(self._marker_nodes, pulled, strict=True):
-                m = np.eye(4)
-                m[:3, 3] = p
-                self._scene.set_pose(node, m)
+        pulled = eye + to_kp * (1 - self.pull_m / np.maximum(dist, 1e-9))[:, None]
+        self._pose_moving(pose, pulled)
         raw_rgb, raw_depth = self._gl.render(self._scene, flags=self._pr.RenderFlags.FLAT)
         gl_cam = self._scene.main_camera_node.camera
         shaded, depth = optics.shade(raw_rgb, raw_depth, self.water, gl_cam.znear, gl_cam.zfar)
