@@ -46,7 +46,6 @@ light:
 multisample: 0
 
 # The swimmer's box faces are cut into cells this big (pool planes into 0.5 m cells), so that an
-# air camera's refraction, applied to vertices, bends them smoothly. A triangle that crosses
-# the surface is still bent only at its vertices: box edges at the waterline can be drawn up
-# to ~1.5 px off (walls 3-5 px) in the deck camera at 1280x720.
+# air camera's refraction, applied to vertices, bends them smoothly; triangles that cross the
+# surface are also cut along it, so each side bends on its own.
 refraction_cell_m: 0.08

@@ -69,6 +69,54 @@ def apparent_points(camera: Camera, points_m: np.ndarray) -> np.ndarray:
     return out
 
 
+def split_at_surface(vertices: np.ndarray, faces: np.ndarray, *attrs: np.ndarray
+                     ) -> tuple[np.ndarray, ...]:
+    """Triangles ``faces [F,3]`` over ``vertices [V,3]`` (m) cut along the water surface z = 0,
+    so that none has vertices on both sides: refraction bends each side separately, and a
+    triangle bent only at its corners would cut straight across the kink at the surface.
+
+    A crossing triangle (a, b, c), a alone on its side, becomes (a, p, q), (p, b, c), (p, c, q)
+    with p, q on z = 0 along a-b and a-c (winding kept). Per-vertex ``attrs`` ([V,k] each:
+    normals, colours) are interpolated to the new vertices. Each crossing point is computed
+    from its edge's lower-indexed end, so neighbours share it exactly (no cracks). Returns
+    (vertices, faces, *attrs)."""
+    v = np.asarray(vertices, dtype=float)
+    f = np.asarray(faces)
+    below = v[:, 2] < 0
+    side = below[f]  # [F,3]
+    n_below = side.sum(axis=1)
+    cross = (n_below == 1) | (n_below == 2)
+    if not cross.any():
+        return (v, f, *attrs)
+    fc = f[cross]
+    sc = side[cross]
+    # the lone vertex: the one below when one is below, the one above when two are
+    lone = np.where((n_below[cross] == 1)[:, None], sc, ~sc).argmax(axis=1)
+    k = np.arange(len(fc))
+    a, b, c = fc[k, lone], fc[k, (lone + 1) % 3], fc[k, (lone + 2) % 3]
+
+    def crossing(i, j):
+        lo, hi = np.minimum(i, j), np.maximum(i, j)
+        t = v[lo, 2] / (v[lo, 2] - v[hi, 2])  # where z reaches 0 from the lower index
+        return lo, hi, t
+
+    n0 = len(v)
+    lo_p, hi_p, tp = crossing(a, b)
+    lo_q, hi_q, tq = crossing(a, c)
+    lo = np.concatenate([lo_p, lo_q])
+    hi = np.concatenate([hi_p, hi_q])
+    t = np.concatenate([tp, tq])[:, None]
+    new_v = v[lo] + t * (v[hi] - v[lo])
+    new_v[:, 2] = 0.0
+    p = n0 + k
+    q = n0 + len(fc) + k
+    new_f = np.concatenate([np.stack([a, p, q], 1), np.stack([p, b, c], 1),
+                            np.stack([p, c, q], 1)])
+    out_attrs = [np.concatenate([x, x[lo] + t * (x[hi] - x[lo])]) for x in
+                 (np.asarray(x, dtype=float) for x in attrs)]
+    return (np.concatenate([v, new_v]), np.concatenate([f[~cross], new_f]), *out_attrs)
+
+
 @dataclass(frozen=True)
 class Canvas:
     """The ideal-pinhole image the scene is rendered into: ``size`` (w, h), intrinsics ``K``;

@@ -161,6 +161,7 @@ class Renderer:
         for v, f, _ in templates:
             faces.append(f + base)
             base += len(v)
+        self._n_box_verts, self._n_box_faces = base, sum(len(f) for f in faces)
         self._sphere = None
         if markers is not None:
             sv, sf, _ = _icosphere(float(markers.radius_m))
@@ -198,13 +199,12 @@ class Renderer:
         scene = pr.Scene(bg_color=[0.0, 0.0, 0.0, 1.0])
         parts = pool_meshes(self.pool, self.cfg)
         starts = np.cumsum([0] + [len(p.vertices) for p in parts])
-        scene.add(pr.Mesh([pr.Primitive(
-            positions=optics.apparent_points(self.camera, np.concatenate(
-                [p.vertices for p in parts])).astype(np.float32),
-            indices=np.concatenate([p.faces + s for p, s in zip(parts, starts,
-                                                                 strict=False)]).astype(np.uint32),
-            color_0=np.concatenate([lit_colours(p.rgb, p.normals, self.cfg) for p in parts]),
-            material=self._white())]))
+        verts, faces, colours = self._refracted(
+            np.concatenate([p.vertices for p in parts]),
+            np.concatenate([p.faces + s for p, s in zip(parts, starts, strict=False)]),
+            np.concatenate([lit_colours(p.rgb, p.normals, self.cfg) for p in parts]))
+        scene.add(pr.Mesh([pr.Primitive(positions=verts, indices=faces, color_0=colours,
+                                        material=self._white())]))
         K = self.canvas.K
         # GL puts pixel centres at half-integers, OpenCV at integers: half a pixel more.
         cam = pr.IntrinsicsCamera(K[0, 0], K[1, 1], K[0, 2] + 0.5, K[1, 2] + 0.5,
@@ -212,19 +212,33 @@ class Renderer:
         scene.add(cam, pose=gl_camera_pose(self.camera))
         return scene
 
+    def _refracted(self, vertices: np.ndarray, faces: np.ndarray, colours: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Triangles as the straight-ray pinhole must draw them: for an air camera cut at the
+        surface (:func:`optics.split_at_surface`) and moved to their apparent positions.
+        float32 vertices, uint32 faces, float32 RGBA colours."""
+        if self.camera.medium == "air":
+            vertices, faces, colours = optics.split_at_surface(vertices, faces, colours)
+            vertices = optics.apparent_points(self.camera, vertices)
+        return (np.asarray(vertices, np.float32), np.asarray(faces, np.uint32),
+                np.asarray(colours, np.float32))
+
     def _pose_moving(self, pose, marker_centres: np.ndarray | None) -> None:
         """The swimmer's boxes at ``pose`` and the markers at ``marker_centres [18,3]`` (pool
         frame, already where the straight-ray pinhole must draw them) as one primitive."""
-        verts = [v @ pose.rot[b].T + pose.pos[b] for b, v in enumerate(self._box_verts)]
+        verts = np.concatenate([v @ pose.rot[b].T + pose.pos[b]
+                                for b, v in enumerate(self._box_verts)])
         normals = np.concatenate([n @ pose.rot[b].T for b, n in enumerate(self._box_normals)])
-        boxes = optics.apparent_points(self.camera, np.concatenate(verts))
-        positions = [boxes]
-        colours = [lit_colours(self._box_rgb, normals, self.cfg)]
-        if self._sphere is not None:
-            positions.append((self._sphere[None] + marker_centres[:, None]).reshape(-1, 3))
-            colours.append(self._marker_rgba)
-        prim = self._pr.Primitive(positions=np.concatenate(positions).astype(np.float32),
-                                  indices=self._faces, color_0=np.concatenate(colours),
+        positions, faces, colours = self._refracted(
+            verts, self._faces[:self._n_box_faces], lit_colours(self._box_rgb, normals, self.cfg))
+        if self._sphere is not None:  # the markers: placed already, not cut
+            base = len(positions)
+            positions = np.concatenate([positions, (self._sphere[None] + marker_centres[:, None])
+                                        .reshape(-1, 3).astype(np.float32)])
+            faces = np.concatenate([faces, self._faces[self._n_box_faces:] - self._n_box_verts
+                                    + base])
+            colours = np.concatenate([colours, self._marker_rgba])
+        prim = self._pr.Primitive(positions=positions, indices=faces, color_0=colours,
                                   material=self._material)
         if self._moving_node is not None:
             self._scene.remove_node(self._moving_node)
