@@ -54,3 +54,46 @@ def test_apparent_points_project_like_the_refracted_camera():
     np.testing.assert_allclose(a[above], p[above])
     d_app = np.linalg.norm(a - cam.position_m, axis=1)
     assert (d_app >= np.linalg.norm(p - cam.position_m, axis=1) - 1e-9).all()
+
+
+def test_each_renderer_keeps_its_own_multisampling():
+    """A renderer's anti-aliasing is its own, whatever another one created since asked for."""
+    from vision.render.gl import offscreen_renderer, pyrender
+
+    pr = pyrender()
+
+    def scene():
+        s = pr.Scene(bg_color=[0, 0, 0, 1])
+        tri = pr.Primitive(
+            positions=np.array([[-1, -1, -3], [1, -1, -3], [0, 1.3, -3]], np.float32),
+            indices=np.array([[0, 1, 2]], np.uint32),
+            material=pr.MetallicRoughnessMaterial(baseColorFactor=[1.0, 1.0, 1.0, 1.0]))
+        s.add(pr.Mesh([tri]))
+        s.add(pr.IntrinsicsCamera(100, 100, 32, 32), pose=np.eye(4))
+        return s
+
+    def levels(samples):
+        r = offscreen_renderer(64, 64, raw=True, samples=samples)
+        try:
+            return set(np.unique(r.render(scene(), flags=pr.RenderFlags.FLAT)[0][:, :, 0]))
+        finally:
+            r.delete()
+
+    assert levels(0) <= {0, 255}  # no anti-aliased greys
+    assert len(levels(4)) > 2  # greys along the edges
+    assert levels(0) <= {0, 255}  # the 4 asked for in between did not stay
+
+
+def test_one_offscreen_renderer_at_a_time():
+    import pytest
+
+    from vision.errors import VisionError
+    from vision.render.gl import offscreen_renderer
+
+    r = offscreen_renderer(32, 32)
+    try:
+        with pytest.raises(VisionError, match="an offscreen renderer is already open"):
+            offscreen_renderer(32, 32)
+    finally:
+        r.delete()
+    offscreen_renderer(32, 32).delete()  # after closing, a new one opens

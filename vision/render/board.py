@@ -49,7 +49,7 @@ from vision.calibration.frames import IMAGE_SUFFIXES
 from vision.camera import Camera
 from vision.errors import VisionError
 from vision.render import optics
-from vision.render.gl import offscreen_renderer, pyrender, set_multisample
+from vision.render.gl import offscreen_renderer, pyrender
 from vision.render.renderer import gl_camera_pose
 
 log = logging.getLogger(__name__)
@@ -370,7 +370,6 @@ def render_board_views(board: Board, camera: Camera, views: int, out_dir: Path,
     _clear_earlier_run(out_dir, listed, set(names))
 
     pr = pyrender()
-    set_multisample(MULTISAMPLE)
     tex = _anisotropic_texture(pr)(source=sheet.image, source_channels="RGB",
                                    sampler=pr.Sampler(magFilter=pr.GLTF.LINEAR,
                                                       minFilter=pr.GLTF.LINEAR_MIPMAP_LINEAR,
@@ -392,7 +391,7 @@ def render_board_views(board: Board, camera: Camera, views: int, out_dir: Path,
                                  znear=0.01, zfar=1000.0)
     scene.add(gl_cam, pose=gl_camera_pose(cam))
     node = None
-    gl = offscreen_renderer(*canvas.size, raw=True)
+    gl = offscreen_renderer(*canvas.size, raw=True, samples=MULTISAMPLE)
     out: list[BoardView] = []
     try:
         for i, (name, (rvec, tvec)) in enumerate(zip(names, poses, strict=True)):

@@ -14,6 +14,9 @@ import numpy as np
 
 from vision.errors import VisionError
 
+#: The offscreen renderers open now (ids): one at a time.
+_live: set[int] = set()
+
 EGL_HELP = ("rendering needs EGL with Mesa: install the Debian packages libegl1 libegl-mesa0 "
             "libgl1-mesa-dri (`make setup` does it when run as root)")
 
@@ -34,10 +37,9 @@ def pyrender():
     return module
 
 
-def set_multisample(samples: int) -> None:
-    """Render with ``samples`` per pixel (0: no anti-aliasing). pyrender 0.1.45 hard-codes 4
-    in its offscreen framebuffer; on llvmpipe that costs 2.3x (74 against 32 ms for a 1280x720
-    pool frame), so the render config chooses. Applies to renderers created afterwards."""
+def _use_samples(samples: int) -> None:
+    """Make pyrender 0.1.45 allocate ``samples`` per pixel for the framebuffer it sets up next
+    (it hard-codes 4 in a module-level call, rebound here)."""
     import pyrender.renderer as prr
 
     original = getattr(prr, "_strokelab_original_multisample", None)
@@ -51,19 +53,42 @@ def set_multisample(samples: int) -> None:
     prr.glRenderbufferStorageMultisample = storage
 
 
-def offscreen_renderer(width: int, height: int, raw: bool = False):
+def offscreen_renderer(width: int, height: int, raw: bool = False, samples: int = 4):
     """A pyrender OffscreenRenderer of ``width`` x ``height`` px; a clear error without EGL.
+
+    ``samples``: anti-aliasing samples per pixel (0: none). pyrender hard-codes 4; on llvmpipe
+    that costs 2.3x (74 against 32 ms for a 1280x720 pool frame). Each renderer keeps its own:
+    the choice is applied whenever it (re)allocates its framebuffer.
 
     ``raw``: its ``render`` returns the framebuffer as OpenGL leaves it, (colour [h,w,3] uint8
     RGB, depth [h,w] float32 0..1 non-linear), both bottom row first, for a caller that flips
     and linearises them in its own pass (:func:`linear_depth`). pyrender's own read does both
     in numpy, with boolean indexing: 35 ms of a 1280x720 frame on these machines."""
     pr = pyrender()
+    if _live:
+        raise VisionError("an offscreen renderer is already open in this process; close it "
+                          "first (Renderer.close(), or use it in a `with` block): pyrender's "
+                          "EGL contexts do not coexist here")
     try:
         r = pr.OffscreenRenderer(int(width), int(height))
     except Exception as e:  # EGL's own errors are untyped and cryptic
         raise VisionError(f"cannot open an offscreen EGL context ({type(e).__name__}: {e}); "
                           f"{EGL_HELP}") from None
+    _live.add(id(r))
+    delete = r.delete
+
+    def delete_and_forget():
+        _live.discard(id(r))
+        delete()
+
+    r.delete = delete_and_forget
+    configure = r._renderer._configure_main_framebuffer
+
+    def configure_with_samples():
+        _use_samples(samples)
+        return configure()
+
+    r._renderer._configure_main_framebuffer = configure_with_samples
     if raw:
         r._renderer._read_main_framebuffer = _raw_reader(r._renderer)
     return r

@@ -28,7 +28,7 @@ from vision.errors import VisionError
 from vision.keypoints import SKELETON
 from vision.render import optics
 from vision.render.config import RenderConfig
-from vision.render.gl import offscreen_renderer, pyrender, set_multisample
+from vision.render.gl import offscreen_renderer, pyrender
 from vision.render.motion import Motion, box_surface
 from vision.render.scene import pool_meshes
 
@@ -146,8 +146,7 @@ class Renderer:
         self.canvas = optics.canvas_for(self.camera)
         self.water = optics.water_view(self.camera, self.canvas, cfg)
         self._pr = pyrender()
-        set_multisample(cfg.multisample)
-        self._gl = offscreen_renderer(*self.canvas.size, raw=True)
+        self._gl = offscreen_renderer(*self.canvas.size, raw=True, samples=cfg.multisample)
         self._scene = self._build_scene()
         # What moves is drawn as one primitive a frame (pyrender's per-primitive overhead in
         # Python is ~0.7 ms): every box's cells, then every marker's sphere.
