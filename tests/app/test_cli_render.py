@@ -10,11 +10,10 @@ import json
 import cv2
 import numpy as np
 import pytest
-import typer
-from typer.testing import CliRunner
 
 from app.cli_render import SUMMARY_KEYS, render
 from common.paths import sample_configs_dir
+from tests.app.cli_runner import command_runner
 from vision.camera import load_camera
 from vision.keypoints import SKELETON
 from vision.tracking import Track2D
@@ -25,11 +24,7 @@ SIDE = sample_configs_dir() / "cameras" / "side_window.toml"
 
 @pytest.fixture(scope="module")
 def run():
-    app = typer.Typer(add_completion=False, pretty_exceptions_enable=False)
-    app.command()(render)
-    app.command(name="noop")(lambda: None)  # two commands: `render` stays a subcommand
-    runner = CliRunner()
-    return lambda *args: runner.invoke(app, ["render", *map(str, args)])
+    return command_runner(render, "render")
 
 
 @pytest.fixture(scope="module")

@@ -11,10 +11,9 @@ import cv2
 import numpy as np
 import onnx
 import pytest
-import typer
-from typer.testing import CliRunner
 
 from app.cli_track import SUMMARY_KEYS, track
+from tests.app.cli_runner import command_runner
 from vision.pose.synthetic import brightness_heatmap_model
 from vision.tracking import Track2D
 from vision.video import write_video
@@ -46,11 +45,7 @@ def files(tmp_path_factory):
 
 @pytest.fixture
 def cli():
-    app = typer.Typer(add_completion=False, pretty_exceptions_enable=False)
-    app.command()(track)
-    app.command(name="noop")(lambda: None)  # two commands: `track` stays a subcommand
-    runner = CliRunner()
-    return lambda *args: runner.invoke(app, ["track", *map(str, args)])
+    return command_runner(track, "track")
 
 
 def test_tracks_the_disc_and_prints_the_summary(files, cli):
