@@ -62,19 +62,13 @@ def motion_from_trajectory(path: Path, pool, cfg, camera=None):
     lane; with ``camera``, slid along the lane so that the swim's middle passes it."""
     from sim.trajectory import Trajectory
     from vision.render import Motion
-    from vision.render.scene import lane_centres_y
+    from vision.render.scene import swim_offset_m
 
     tr = Trajectory.load(path)
-    lanes = lane_centres_y(pool)
-    if cfg.lane >= len(lanes):
-        raise StrokelabError(f"render config: lane {cfg.lane} does not exist in pool "
-                             f"{pool.name} (lanes 0-{len(lanes) - 1})")
-    offset = np.array([0.0, lanes[cfg.lane], 0.0])
-    if camera is not None:  # the body's mean position along the lane, first and last sample
-        middle_x = 0.5 * (tr.keypoints[0, :, 0].mean() + tr.keypoints[-1, :, 0].mean())
-        offset[0] = camera.position_m[0] - middle_x
+    offset = swim_offset_m(pool, cfg.lane, tr.keypoints,
+                           camera.position_m[0] if camera is not None else None)
     return Motion(tr.t, tr.box_names, tr.box_pos, tr.box_quat, tr.box_half_size,
-                  tr.keypoint_names, tr.keypoints, offset), tr
+                  tr.keypoint_names, tr.keypoints, offset)
 
 
 def run_render(trajectory: Path, camera_path: Path, out: Path, *, camera_name: str | None = None,
@@ -108,7 +102,7 @@ def run_render(trajectory: Path, camera_path: Path, out: Path, *, camera_name: s
                              f"(what browsers play) needs an even width and height; give --size "
                              f"{camera.size[0] + camera.size[0] % 2}x"
                              f"{camera.size[1] + camera.size[1] % 2}")
-    motion, _ = motion_from_trajectory(trajectory, pool, cfg, camera if at_camera else None)
+    motion = motion_from_trajectory(trajectory, pool, cfg, camera if at_camera else None)
     times = np.arange(motion.t[0], motion.t[-1] + 1e-9, 1.0 / fps)
     truth_path, camera_out = sidecar_paths(out)
     palette = load_palette() if markers else None

@@ -31,7 +31,7 @@ from vision.calibration.pool import load_pool
 from vision.camera import load_camera
 from vision.markers import load_palette
 from vision.render import Motion, Renderer, load_render_config
-from vision.render.scene import lane_centres_y
+from vision.render.scene import swim_offset_m
 
 RESULTS = Path(__file__).resolve().parent / "results" / "render.json"
 TARGET_FPS = 20.0
@@ -41,8 +41,7 @@ SIZES = ((640, 480), (1280, 720))
 def measure(tr, name: str, pool, cfg, palette, size: tuple[int, int], args) -> dict:
     """Best-of-repeats frames per second of one camera, marker setting and size."""
     camera = load_camera(sample_configs_dir() / "cameras" / f"{name}.toml")
-    offset = np.array([camera.position_m[0] - tr.keypoints[:, :, 0].mean(),
-                       lane_centres_y(pool)[cfg.lane], 0.0])
+    offset = swim_offset_m(pool, cfg.lane, tr.keypoints, camera.position_m[0])
     motion = Motion(tr.t, tr.box_names, tr.box_pos, tr.box_quat, tr.box_half_size,
                     tr.keypoint_names, tr.keypoints, offset)
     times = np.linspace(0.5, 3.5, args.frames)

@@ -40,7 +40,7 @@ import subprocess
 import threading
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
-from functools import cache, cached_property
+from functools import cached_property
 from pathlib import Path
 
 import av
@@ -94,10 +94,9 @@ _YUV_TO_BGR = np.array([
 _CHROMA_TO_LUMA = np.array([[2.0, 0, 0.5], [0, 2.0, 0.5], [0, 0, 1]])
 
 
-@cache
-def _yuv_of_grey(value: float) -> tuple[float, float, float]:
-    """The (Y, U, V) that :data:`_YUV_TO_BGR` turns into BGR grey ``value``."""
-    return 16 + float(np.clip(value, 0, 255)) / 1.164, 128.0, 128.0
+def _luma_of_grey(value: float) -> float:
+    """The Y that :data:`_YUV_TO_BGR` turns, with U = V = 128, into BGR grey ``value``."""
+    return 16 + float(np.clip(value, 0, 255)) / 1.164
 
 
 @dataclass(frozen=True, eq=False)
@@ -146,7 +145,7 @@ class Frame:
         # then one affine colour map per output pixel. Chroma samples sit half a pixel inside
         # the luma edge, so chroma is extended by its edge value (a constant border would fade
         # the frame's outermost pixels toward grey); outside the frame, the pad is set after.
-        y_pad, u_pad, v_pad = _yuv_of_grey(pad_value)
+        y_pad = _luma_of_grey(pad_value)
         A = np.asarray(A, float)
         Ac = A @ _CHROMA_TO_LUMA
         size = (w_out, h_out)
@@ -158,8 +157,7 @@ class Frame:
         out = cv2.transform(cv2.merge([y, u, v]), _YUV_TO_BGR)
         bands = _inside_bands(A, self.size, size)
         if bands is not None:  # some of the output lies beyond the frame: grey there
-            grey = cv2.transform(np.array([[[y_pad, u_pad, v_pad]]], np.float32), _YUV_TO_BGR)
-            grey = np.clip(np.rint(grey[0, 0]), 0, 255).astype(np.uint8)
+            grey = np.uint8(np.clip(round(pad_value), 0, 255))
             (r0, r1), (c0, c1) = bands
             out[:r0], out[r1:], out[:, :c0], out[:, c1:] = grey, grey, grey, grey
         return out
@@ -236,7 +234,6 @@ class VideoReader:
                 raise _not_a_video(path)  # a header cut short, or not a media file
             stream = container.streams.video[0]
             stream.thread_type = "AUTO"  # frame and slice threads, all cores
-            self._stream = stream
             rate = stream.average_rate or stream.guessed_rate or stream.base_rate
             fps = float(rate) if rate else 0.0
             count = int(stream.frames or 0)

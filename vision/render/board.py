@@ -49,8 +49,7 @@ from vision.calibration.frames import IMAGE_SUFFIXES
 from vision.camera import Camera
 from vision.errors import VisionError
 from vision.render import optics
-from vision.render.gl import offscreen_renderer, pyrender
-from vision.render.renderer import gl_camera_pose
+from vision.render.gl import gl_camera_pose, intrinsics_camera, offscreen_renderer, pyrender
 
 log = logging.getLogger(__name__)
 
@@ -385,11 +384,8 @@ def render_board_views(board: Board, camera: Camera, views: int, out_dir: Path,
     faces = np.array([[0, 1, 2], [0, 2, 3]], np.uint32)
     grey = BACKGROUND / 255.0
     scene = pr.Scene(bg_color=[grey, grey, grey, 1.0], ambient_light=[1.0, 1.0, 1.0])
-    K = canvas.K
-    # GL puts pixel centres at half-integers, OpenCV at integers: half a pixel more.
-    gl_cam = pr.IntrinsicsCamera(K[0, 0], K[1, 1], K[0, 2] + 0.5, K[1, 2] + 0.5,
-                                 znear=0.01, zfar=1000.0)
-    scene.add(gl_cam, pose=gl_camera_pose(cam))
+    scene.add(intrinsics_camera(canvas.K, 0.01, 1000.0),
+              pose=gl_camera_pose(cam.R, cam.position_m))
     node = None
     gl = offscreen_renderer(*canvas.size, raw=True, samples=MULTISAMPLE)
     out: list[BoardView] = []

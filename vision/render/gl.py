@@ -17,6 +17,9 @@ from vision.errors import VisionError
 #: The offscreen renderers open now (ids): one at a time.
 _live: set[int] = set()
 
+#: OpenGL cameras look down -z with y up; OpenCV's down +z with y down.
+_FLIP_YZ = np.diag([1.0, -1.0, -1.0])
+
 EGL_HELP = ("rendering needs EGL with Mesa: install the Debian packages libegl1 libegl-mesa0 "
             "libgl1-mesa-dri (`make setup` does it when run as root)")
 
@@ -113,3 +116,19 @@ def _raw_reader(renderer):
         return color, depth
 
     return read
+
+
+def gl_camera_pose(R: np.ndarray, position_m: np.ndarray) -> np.ndarray:
+    """[4,4] the pose (camera -> world) of the GL camera that sees what an OpenCV-convention
+    camera with rotation ``R [3,3]`` (world -> camera) at ``position_m [3]`` sees."""
+    pose = np.eye(4)
+    pose[:3, :3] = np.asarray(R, float).T @ _FLIP_YZ
+    pose[:3, 3] = position_m
+    return pose
+
+
+def intrinsics_camera(K: np.ndarray, znear: float, zfar: float):
+    """pyrender's ``IntrinsicsCamera`` for OpenCV intrinsics ``K [3,3]`` (px): GL puts pixel
+    centres at half-integers, OpenCV at integers, so the principal point moves half a pixel."""
+    return pyrender().IntrinsicsCamera(K[0, 0], K[1, 1], K[0, 2] + 0.5, K[1, 2] + 0.5,
+                                       znear=znear, zfar=zfar)

@@ -28,7 +28,7 @@ from vision.errors import VisionError
 from vision.keypoints import SKELETON
 from vision.render import optics
 from vision.render.config import RenderConfig
-from vision.render.gl import offscreen_renderer, pyrender
+from vision.render.gl import gl_camera_pose, intrinsics_camera, offscreen_renderer, pyrender
 from vision.render.motion import Motion, box_surface
 from vision.render.scene import pool_meshes
 
@@ -38,11 +38,11 @@ log = logging.getLogger(__name__)
 #: lighting is computed here per vertex (:func:`lit_colours`), and markers show their palette
 #: colour exactly. Its lit shader costs four times as much on llvmpipe (208 against 49 ms for a
 #: 1280x720 pool frame).
-_FLIP_YZ = np.diag([1.0, -1.0, -1.0])
 #: Beyond pull_m and a marker's radius, how much nearer than its keypoint a surface may be
 #: before the keypoint counts as hidden (m): the depth buffer's resolution, and the sphere's
 #: facets.
 VISIBILITY_MARGIN_M = 0.025
+ZFAR_M = 200.0  # the GL far plane: beyond any pool
 #: pull_m and radius_m when no markers are drawn: the sample palette's.
 DEFAULT_PULL_M, DEFAULT_RADIUS_M = 0.15, 0.035
 
@@ -71,14 +71,6 @@ def lit_colours(rgb, normals: np.ndarray, cfg: RenderConfig) -> np.ndarray:
     out = np.ones((len(k), 4))
     out[:, :3] = np.clip(k[:, None] * np.asarray(rgb, dtype=float) / 255.0, 0, 1)
     return out.astype(np.float32)
-
-
-def gl_camera_pose(camera: Camera) -> np.ndarray:
-    """[4,4] the GL camera's pose (camera -> pool) for an OpenCV-convention ``camera``."""
-    pose = np.eye(4)
-    pose[:3, :3] = camera.R.T @ _FLIP_YZ
-    pose[:3, 3] = camera.position_m
-    return pose
 
 
 def near_plane_m(camera: Camera, pool: PoolConfig, default_m: float = 0.05) -> float:
@@ -121,14 +113,14 @@ def _box_colour(name: str, cfg: RenderConfig) -> tuple[int, int, int]:
 
 class Renderer:
     """Render ``motion`` in ``pool`` through ``camera`` at ``size`` (w, h) px (default the
-    camera's). ``markers``: a palette (:class:`vision.pose.marker_model.MarkerPalette`) to draw
+    camera's). ``markers``: a palette (:class:`vision.markers.MarkerPalette`) to draw
     coloured markers at the 18 keypoints, or None; its ``pull_m`` sets the visibility test even
     without markers (0.15 m when there is none)."""
 
     def __init__(self, camera: Camera, motion: Motion, pool: PoolConfig, cfg: RenderConfig,
                  size: tuple[int, int] | None = None, markers=None):
         self.camera = optics.scaled_camera(camera, size)
-        self.motion, self.pool, self.cfg, self.markers = motion, pool, cfg, markers
+        self.motion, self.pool, self.cfg = motion, pool, cfg
         self.pull_m = float(markers.pull_m) if markers is not None else DEFAULT_PULL_M
         self.radius_m = float(markers.radius_m) if markers is not None else DEFAULT_RADIUS_M
         missing = [n for n in SKELETON if n not in motion.keypoint_names]
@@ -156,23 +148,18 @@ class Renderer:
         self._box_rgb = np.concatenate([np.broadcast_to(_box_colour(n, cfg), (len(t[0]), 3))
                                         for n, t in zip(motion.box_names, templates,
                                                         strict=True)])
-        faces, base = [], 0
-        for v, f, _ in templates:
-            faces.append(f + base)
-            base += len(v)
-        self._n_box_verts, self._n_box_faces = base, sum(len(f) for f in faces)
+        starts = np.cumsum([0] + [len(t[0]) for t in templates])
+        self._box_faces = np.concatenate([t[1] + s for t, s in zip(templates, starts,
+                                                                   strict=False)])
         self._sphere = None
-        if markers is not None:
+        if markers is not None:  # 18 spheres, their faces counted from the first one's start
             sv, sf, _ = _icosphere(float(markers.radius_m))
             self._sphere = sv
-            for _ in SKELETON:
-                faces.append(sf + base)
-                base += len(sv)
+            self._marker_faces = np.concatenate([sf + k * len(sv) for k in range(len(SKELETON))])
             rgb = np.repeat(np.array([markers.colors_rgb[n] for n in SKELETON], float) / 255.0,
                             len(sv), axis=0)
             self._marker_rgba = np.concatenate([rgb, np.ones((len(rgb), 1))], axis=1).astype(
                 np.float32)
-        self._faces = np.concatenate(faces).astype(np.uint32)
         self._material = self._white()
         self._moving_node = None
 
@@ -204,11 +191,8 @@ class Renderer:
             np.concatenate([lit_colours(p.rgb, p.normals, self.cfg) for p in parts]))
         scene.add(pr.Mesh([pr.Primitive(positions=verts, indices=faces, color_0=colours,
                                         material=self._white())]))
-        K = self.canvas.K
-        # GL puts pixel centres at half-integers, OpenCV at integers: half a pixel more.
-        cam = pr.IntrinsicsCamera(K[0, 0], K[1, 1], K[0, 2] + 0.5, K[1, 2] + 0.5,
-                                  znear=self._znear, zfar=200.0)
-        scene.add(cam, pose=gl_camera_pose(self.camera))
+        scene.add(intrinsics_camera(self.canvas.K, self._znear, ZFAR_M),
+                  pose=gl_camera_pose(self.camera.R, self.camera.position_m))
         return scene
 
     def _refracted(self, vertices: np.ndarray, faces: np.ndarray, colours: np.ndarray
@@ -229,13 +213,12 @@ class Renderer:
                                 for b, v in enumerate(self._box_verts)])
         normals = np.concatenate([n @ pose.rot[b].T for b, n in enumerate(self._box_normals)])
         positions, faces, colours = self._refracted(
-            verts, self._faces[:self._n_box_faces], lit_colours(self._box_rgb, normals, self.cfg))
+            verts, self._box_faces, lit_colours(self._box_rgb, normals, self.cfg))
         if self._sphere is not None:  # the markers: placed already, not cut
-            base = len(positions)
+            faces = np.concatenate([faces, (self._marker_faces + len(positions)).astype(
+                np.uint32)])
             positions = np.concatenate([positions, (self._sphere[None] + marker_centres[:, None])
                                         .reshape(-1, 3).astype(np.float32)])
-            faces = np.concatenate([faces, self._faces[self._n_box_faces:] - self._n_box_verts
-                                    + base])
             colours = np.concatenate([colours, self._marker_rgba])
         prim = self._pr.Primitive(positions=positions, indices=faces, color_0=colours,
                                   material=self._material)
@@ -263,27 +246,29 @@ class Renderer:
         pulled = eye + to_kp * (1 - self.pull_m / np.maximum(dist, 1e-9))[:, None]
         self._pose_moving(pose, pulled)
         raw_rgb, raw_depth = self._gl.render(self._scene, flags=self._pr.RenderFlags.FLAT)
-        gl_cam = self._scene.main_camera_node.camera
-        shaded, depth = optics.shade(raw_rgb, raw_depth, self.water, gl_cam.znear, gl_cam.zfar)
-        visible = self._visible(kp, apparent, dist, depth)
-        return RenderedFrame(float(t_s), self.canvas.to_output(shaded),
-                             self.canvas.to_output(depth, nearest=True), cam.project(kp),
-                             visible)
-
-    def _visible(self, kp: np.ndarray, apparent: np.ndarray, dist: np.ndarray,
-                 depth: np.ndarray) -> np.ndarray:
-        cam = self.camera
+        shaded, depth = optics.shade(raw_rgb, raw_depth, self.water, self._znear, ZFAR_M)
         px = cam.project(kp)
+        visible = self._visible(kp, px, apparent, dist, depth)
+        return RenderedFrame(float(t_s), self.canvas.to_output(shaded),
+                             self.canvas.to_output(depth, nearest=True), px, visible)
+
+    def _visible(self, kp: np.ndarray, px: np.ndarray, apparent: np.ndarray, dist: np.ndarray,
+                 depth: np.ndarray) -> np.ndarray:
+        """[18] bool from the keypoints ``kp [18,3]``, their pixels ``px [18,2]``, apparent
+        positions, distances from the lens (m) and the canvas depth [h,w] (m)."""
+        cam = self.camera
         ok = cam.in_frame(px)
         if cam.medium == "water":
             ok &= kp[:, 2] < 0  # above the surface: seen (refracted, blurred) through it
-        z = cam.to_camera(apparent)[:, 2]
+        xyz = cam.to_camera(apparent)
+        z = xyz[:, 2]
         ok &= z > 0
         K = self.canvas.K
         with np.errstate(invalid="ignore", divide="ignore"):
-            cu = K[0, 0] * cam.to_camera(apparent)[:, 0] / z + K[0, 2]
-            cv = K[1, 1] * cam.to_camera(apparent)[:, 1] / z + K[1, 2]
+            cu = K[0, 0] * xyz[:, 0] / z + K[0, 2]
+            cv = K[1, 1] * xyz[:, 1] / z + K[1, 2]
         h, w = depth.shape
+        reach = self.pull_m + self.radius_m + VISIBILITY_MARGIN_M
         for k in np.flatnonzero(ok):
             i, j = int(np.rint(cv[k])), int(np.rint(cu[k]))
             if not (0 <= i < h and 0 <= j < w):
@@ -292,7 +277,6 @@ class Renderer:
             # Hidden when what the pixel shows lies more than pull_m (+ a marker's radius and
             # a margin) in front of the keypoint along its ray; depth z scales with distance
             # along the ray, so compare z against z_k (1 - reach / distance_k).
-            reach = self.pull_m + self.radius_m + VISIBILITY_MARGIN_M
             d = depth[i, j]
             ok[k] = d == 0 or d >= z[k] * (1 - reach / max(dist[k], 1e-9))
         return ok

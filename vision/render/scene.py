@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vision.calibration.pool import PoolConfig
+from vision.errors import VisionError
 from vision.render.config import RenderConfig
 
 #: Pool planes are cut into cells this big (m) so that an air camera's per-vertex refraction
@@ -70,6 +71,22 @@ def lane_centres_y(pool: PoolConfig) -> np.ndarray:
     wall, the lanes centred in the pool's width."""
     first = -pool.lanes * pool.lane_width_m / 2 + pool.lane_width_m / 2
     return first + pool.lane_width_m * np.arange(pool.lanes)
+
+
+def swim_offset_m(pool: PoolConfig, lane: int, keypoints: np.ndarray,
+                  camera_x_m: float | None = None) -> np.ndarray:
+    """[3] m added to a swim's own frame to place it in the pool: its y = 0 on the centre line
+    of ``lane``; with ``camera_x_m``, also slid along the lane so that the body's mean position
+    between the first and last of its ``keypoints [T,K,3]`` lies at the camera's x."""
+    lanes = lane_centres_y(pool)
+    if not 0 <= lane < len(lanes):
+        raise VisionError(f"render config: lane {lane} does not exist in pool {pool.name} "
+                          f"(lanes 0-{len(lanes) - 1})")
+    offset = np.array([0.0, lanes[lane], 0.0])
+    if camera_x_m is not None:
+        kp = np.asarray(keypoints, dtype=float)
+        offset[0] = camera_x_m - 0.5 * (kp[0, :, 0].mean() + kp[-1, :, 0].mean())
+    return offset
 
 
 def pool_meshes(pool: PoolConfig, cfg: RenderConfig) -> list[MeshPart]:
