@@ -9,6 +9,8 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
+from common.errors import StrokelabError
+
 
 @contextlib.contextmanager
 def atomic_path(path: Path) -> Iterator[Path]:
@@ -49,3 +51,28 @@ def read_text(path: Path, what: str, error: type[Exception]) -> str:
         raise error(f"{path}: no such {what}") from None
     except (OSError, UnicodeDecodeError) as e:
         raise error(f"{path}: cannot read the {what}: {e}") from None
+
+
+def check_writable(path: Path, flag: str = "--out", suffix: str | None = None,
+                   example: str | None = None) -> Path:
+    """Check, before any work, that ``path`` can be written: its folder exists and accepts a new
+    file (tried with a real temporary file, which also catches read-only file systems and holds
+    for root), it is not a folder, and it ends in ``suffix`` if one is given. Raises
+    :class:`StrokelabError` naming ``flag``; returns ``path``."""
+    path = Path(path)
+    name = example or (f"out{suffix}" if suffix else "a file name")
+    if suffix is not None and path.suffix.lower() != suffix:
+        raise StrokelabError(f"{flag} {path}: the file must end in {suffix} (like {name})")
+    if path.is_dir():
+        raise StrokelabError(f"{flag} {path}: is a folder; give a file name like {name}")
+    folder = path.parent
+    if not folder.is_dir():
+        raise StrokelabError(f"{flag} {path}: no such folder {folder}")
+    try:
+        fd, probe = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".probe", dir=folder)
+    except OSError as e:
+        raise StrokelabError(f"{flag} {path}: cannot write in {folder} "
+                             f"({e.strerror or e}); choose a writable folder") from None
+    os.close(fd)
+    os.unlink(probe)
+    return path

@@ -108,6 +108,6 @@ class Trajectory:
                 kw["metadata"] = json.loads(str(z["metadata"]))
         except TrajectoryError:
             raise
-        except (OSError, ValueError, zipfile.BadZipFile, json.JSONDecodeError) as e:
+        except (OSError, EOFError, ValueError, zipfile.BadZipFile, json.JSONDecodeError) as e:
             raise TrajectoryError(f"{path}: not a readable trajectory ({e})") from None
         return cls(**kw)

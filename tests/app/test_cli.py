@@ -45,7 +45,7 @@ def test_model_into_missing_folder_fails_cleanly(tmp_path, capsys):
     out = tmp_path / "no" / "swimmer.xml"
     assert main(["model", "--out", str(out)]) == 2
     err = capsys.readouterr().err
-    assert err.startswith("strokelab: error: cannot write")
+    assert err.startswith(f"strokelab: error: --out {out}: no such folder")
     assert not out.exists() and not out.parent.exists()
 
 
@@ -102,7 +102,7 @@ def test_simulate_json_has_exactly_the_keys_and_writes_the_trajectory(tmp_path, 
                                                              "than 0"),
     (["simulate", "--style", "front_crawl", "--target", "ten,5"], "--target takes X,Y"),
     (["simulate", "--style", "front_crawl", "--distance", "80"], "longer than the pool"),
-    (["simulate", "--style", "front_crawl", "--out", "run.txt"], "ends in .npz"),
+    (["simulate", "--style", "front_crawl", "--out", "run.txt"], "the file must end in .npz (like run.npz)"),
 ])
 def test_simulate_bad_input(capsys, args, message):
     assert main(args) == 2

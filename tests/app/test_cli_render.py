@@ -11,7 +11,7 @@ import cv2
 import numpy as np
 import pytest
 
-from app.cli_render import SUMMARY_KEYS, render
+from app.pipeline.render import SUMMARY_KEYS
 from common.paths import sample_configs_dir
 from tests.app.cli_runner import command_runner
 from vision.camera import load_camera
@@ -24,7 +24,7 @@ SIDE = sample_configs_dir() / "cameras" / "side_window.toml"
 
 @pytest.fixture(scope="module")
 def run():
-    return command_runner(render, "render")
+    return command_runner("render")
 
 
 @pytest.fixture(scope="module")
@@ -81,7 +81,7 @@ def test_bad_input_is_one_clear_line_and_no_output(run, trajectory, tmp_path):
     res = run(trajectory, "--camera", SIDE, "--size", "0x720", "--out", out)
     assert res.exit_code == 2 and "--size 0x720: an image size of zero" in res.output
     res = run(trajectory, "--camera", SIDE, "--out", tmp_path / "v.avi")
-    assert res.exit_code == 2 and "is written as .mp4" in res.output
+    assert res.exit_code == 2 and "the file must end in .mp4" in res.output
     assert sorted(p.name for p in tmp_path.iterdir()) == ["cam.toml", "foreign.npz"]
 
 

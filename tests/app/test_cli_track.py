@@ -12,7 +12,7 @@ import numpy as np
 import onnx
 import pytest
 
-from app.cli_track import SUMMARY_KEYS, track
+from app.pipeline.track import SUMMARY_KEYS
 from tests.app.cli_runner import command_runner
 from vision.pose.synthetic import brightness_heatmap_model
 from vision.tracking import Track2D
@@ -45,7 +45,7 @@ def files(tmp_path_factory):
 
 @pytest.fixture
 def cli():
-    return command_runner(track, "track")
+    return command_runner("track")
 
 
 def test_tracks_the_disc_and_prints_the_summary(files, cli):
@@ -99,7 +99,7 @@ def test_bad_options_exit_2(files, cli, tmp_path):
     r = cli(video, "--model", tmp_path / "none.onnx", "--out", tmp_path / "t.json")
     assert r.exit_code == 2 and "no such model file" in r.stderr
     r = cli(video, "--model", model, "--out", tmp_path / "t.csv")
-    assert r.exit_code == 2 and "a track file ends in .json" in r.stderr
+    assert r.exit_code == 2 and "the file must end in .json (like tracks.json)" in r.stderr
     assert list(tmp_path.iterdir()) == []
 
 

@@ -9,7 +9,7 @@ import json
 import numpy as np
 import pytest
 
-from app.cli_demo import SUMMARY_KEYS, run_demo, track_errors
+from app.pipeline.demo import SUMMARY_KEYS, run_demo, track_errors
 from vision.keypoints import SKELETON
 from vision.tracking import Track2D
 

@@ -15,7 +15,7 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from app.cli_calibrate import calibrate_app
+from app.cli.calibrate import calibrate_app
 from common.errors import ConfigError
 from vision.calibration import (
     calibrate_intrinsics,

@@ -1,4 +1,5 @@
-"""``strokelab track``: a swimmer's 2D joint track from a video and the user's ONNX pose model.
+"""Tracking (``strokelab track``): a swimmer's 2D joint track from a video and the user's ONNX
+pose model.
 
 Each frame is decoded (:mod:`vision.video`), the pose model runs on it with the previous frame's
 swimmer box (padded) as its crop (the whole frame when there is none yet), and
@@ -11,36 +12,25 @@ smooths; the Track2D is written as JSON. Printed: ``frames``, ``fps`` (the video
 
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
-from typing import Annotated
 
 import numpy as np
-import typer
 
-from app.progress import one_line_errors, with_progress
 from common.errors import StrokelabError
+from common.files import check_writable
+from common.progress import Progress, report
 
 SUMMARY_KEYS = ("frames", "fps", "keypoints", "mean_score", "gaps_filled", "swaps_repaired",
                 "inference_ms_per_frame", "total_s")
 
 
-def _check_out(out: Path) -> None:
-    if out.suffix.lower() != ".json":
-        raise StrokelabError(f"--out {out}: a track file ends in .json")
-    if out.is_dir():
-        raise StrokelabError(f"--out {out}: is a folder; give a file name like tracks.json")
-    if not out.parent.exists():
-        raise StrokelabError(f"--out {out}: no such folder {out.parent}")
-
-
 def run_track(video: Path, model: Path, out: Path, *, card: Path | None = None,
               camera: Path | None = None, camera_name: str | None = None,
-              config: Path | None = None, progress=None) -> dict:
+              config: Path | None = None, progress: Progress | None = None) -> dict:
     """Track the swimmer of ``video`` and write ``out``; returns the summary (SUMMARY_KEYS).
-    ``progress(done, total)`` is called after each frame (total None when the video does not
-    say how many frames it has)."""
+    Reports stage ``"track"`` in frames (total None when the video does not say how many
+    frames it has)."""
     from vision.camera import load_camera
     from vision.keypoints import SKELETON
     from vision.pose import load_model
@@ -48,7 +38,7 @@ def run_track(video: Path, model: Path, out: Path, *, card: Path | None = None,
     from vision.video import open_video
 
     start = time.perf_counter()
-    _check_out(out)
+    check_writable(out, suffix=".json", example="tracks.json")
     cfg = TrackingConfig.load(config)
     reader = open_video(video, prefetch=2)  # decode the next frames while the model runs
     try:
@@ -62,16 +52,14 @@ def run_track(video: Path, model: Path, out: Path, *, card: Path | None = None,
                     f"{cam.size[0]}x{cam.size[1]} px but {video} is {info.size[0]}x"
                     f"{info.size[1]} px; calibrate the camera at the video's resolution")
         pose = load_model(model, card)
-        if progress is not None:
-            progress(0, info.frame_count or None)
+        report(progress, "track", 0, info.frame_count or None)
         tracker = SwimmerTracker(SKELETON, cfg, image_size=info.size)
         infer_ms: list[float] = []
         for frame in reader:
             people = pose(frame, box=tracker.box())  # the adapter converts only its crop
             infer_ms.append(float(pose.timings_ms.get("infer", 0.0)))
             tracker.add(frame.t_s, people)
-            if progress is not None:
-                progress(frame.index + 1, info.frame_count or None)
+            report(progress, "track", frame.index + 1, info.frame_count or None)
     finally:
         reader.close()
     track, rep = tracker.finish(str(video), pose.name, cam.name if cam is not None else None)
@@ -88,30 +76,3 @@ def run_track(video: Path, model: Path, out: Path, *, card: Path | None = None,
             "total_s": round(time.perf_counter() - start, 3)}
 
 
-def track(
-    video: Annotated[Path, typer.Argument(help="The video to track (any file OpenCV reads).")],
-    model: Annotated[Path, typer.Option("--model", help="The ONNX pose model.")],
-    out: Annotated[Path, typer.Option("--out", help="Track file to write (.json).")],
-    card: Annotated[Path | None, typer.Option(
-        "--card", help="Model card YAML [default: the .yaml beside the model, if any].")] = None,
-    camera: Annotated[Path | None, typer.Option(
-        "--camera", help="The video's camera (calibration.toml); its name goes in the track.")]
-    = None,
-    camera_name: Annotated[str | None, typer.Option(
-        "--camera-name", help="Which camera of the --camera file.")] = None,
-    config: Annotated[Path | None, typer.Option(
-        "--config", help="Tracking config [default: sample_configs/tracking.yaml].")] = None,
-    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
-) -> None:
-    """Track one swimmer's joints through a video with an ONNX pose model."""
-    with one_line_errors():
-        s = with_progress(f"tracking {video.name}", lambda progress: run_track(
-            video, model, out, card=card, camera=camera, camera_name=camera_name,
-            config=config, progress=progress), quiet=as_json)
-    if as_json:
-        typer.echo(json.dumps({k: s[k] for k in SUMMARY_KEYS}))
-        return
-    typer.echo(f"{video.name}: {s['frames']} frames at {s['fps']:g} fps, {s['keypoints']} "
-               f"keypoints, mean score {s['mean_score']:.2f}, {s['gaps_filled']} gaps filled, "
-               f"{s['swaps_repaired']} swaps repaired, inference {s['inference_ms_per_frame']:.1f}"
-               f" ms/frame, {s['total_s']:.1f} s; wrote {out}")

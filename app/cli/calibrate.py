@@ -2,22 +2,21 @@
 
 from __future__ import annotations
 
-import json
 from enum import StrEnum
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
+from app.cli.options import JsonOpt
+from app.cli.output import emit
 from common.errors import StrokelabError
+from common.files import check_writable
 
 calibrate_app = typer.Typer(add_completion=False, no_args_is_help=True,
                             pretty_exceptions_enable=False, rich_markup_mode=None,
                             help="Calibrate cameras: intrinsics from a board, the pose in the "
                                  "pool from landmarks.")
-
-JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object.")]
-
 
 class MediumOpt(StrEnum):
     air = "air"
@@ -25,10 +24,7 @@ class MediumOpt(StrEnum):
 
 
 def _check_out(out: Path) -> None:
-    if out.is_dir():
-        raise StrokelabError(f"--out {out}: is a folder; give a file name like cam.toml")
-    if not out.parent.exists():
-        raise StrokelabError(f"--out {out}: no such folder {out.parent}")
+    check_writable(out, suffix=".toml", example="cam.toml")
 
 
 def _save(out: Path, cams: list) -> None:
@@ -63,23 +59,16 @@ def intrinsics(
     r = calibrate_intrinsics(source, b, fisheye=fisheye, name=name,
                              medium=medium.value if medium else None)
     _save(out, [r.camera])
-    s = r.summary()
-    if as_json:
-        typer.echo(json.dumps(s))
-        return
-    typer.echo(f"{r.camera.name}: RMS {s['rms_px']:.3f} px over {s['views_used']} views "
-               f"({s['views_rejected']} rejected; board in {r.frames_with_board} of "
-               f"{r.frames_examined} frames examined), corners cover {r.coverage:.0%} of the "
-               "image")
-    typer.echo(f"  fx {s['fx']:.2f}  fy {s['fy']:.2f}  cx {s['cx']:.2f}  cy {s['cy']:.2f}  "
-               f"dist [{', '.join(f'{d:+.5f}' for d in s['dist'])}]")
-    for label, e in r.per_view_rms_px.items():
-        typer.echo(f"  {label}: {e:.3f} px")
-    for label, e in r.rejected_rms_px.items():
-        typer.echo(f"  {label}: {e:.3f} px (rejected)")
-    for note in r.notes:
-        typer.echo(f"  warning: {note}")
-    typer.echo(f"wrote {out}")
+    emit(r.summary(), None, as_json, lambda s: "\n".join([
+        f"{r.camera.name}: RMS {s['rms_px']:.3f} px over {s['views_used']} views "
+        f"({s['views_rejected']} rejected; board in {r.frames_with_board} of "
+        f"{r.frames_examined} frames examined), corners cover {r.coverage:.0%} of the image",
+        f"  fx {s['fx']:.2f}  fy {s['fy']:.2f}  cx {s['cx']:.2f}  cy {s['cy']:.2f}  "
+        f"dist [{', '.join(f'{d:+.5f}' for d in s['dist'])}]",
+        *(f"  {label}: {e:.3f} px" for label, e in r.per_view_rms_px.items()),
+        *(f"  {label}: {e:.3f} px (rejected)" for label, e in r.rejected_rms_px.items()),
+        *(f"  warning: {note}" for note in r.notes),
+        f"wrote {out}"]))
 
 
 @calibrate_app.command()
@@ -101,14 +90,14 @@ def pool(
     r = calibrate_pool(cam, load_landmarks(points))
     cams = [r.camera if c.name == cam.name else c for c in load_cameras(camera)]
     _save(out, cams)
-    s = r.summary()
-    if as_json:
-        typer.echo(json.dumps(s))
-        return
-    x, y, z = s["camera_position_m"]
-    typer.echo(f"{cam.name}: RMS {s['rms_px']:.2f} px over "
-               f"{len(r.errors_px) - len(r.outliers)} landmarks; camera at x {x:.3f} m, "
-               f"y {y:+.3f} m, z {z:+.3f} m" + (" (refracted fit)" if r.refracted else ""))
-    for n, e in r.errors_px.items():
-        typer.echo(f"  {n}: {e:.2f} px" + (" (left out)" if n in r.outliers else ""))
-    typer.echo(f"wrote {out}")
+    def lines(s) -> str:
+        x, y, z = s["camera_position_m"]
+        return "\n".join([
+            f"{cam.name}: RMS {s['rms_px']:.2f} px over {len(r.errors_px) - len(r.outliers)} "
+            f"landmarks; camera at x {x:.3f} m, y {y:+.3f} m, z {z:+.3f} m"
+            + (" (refracted fit)" if r.refracted else ""),
+            *(f"  {n}: {e:.2f} px" + (" (left out)" if n in r.outliers else "")
+              for n, e in r.errors_px.items()),
+            f"wrote {out}"])
+
+    emit(r.summary(), None, as_json, lines)

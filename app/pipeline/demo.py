@@ -1,0 +1,117 @@
+"""The demo (``strokelab demo``): the whole pipeline on synthetic footage, with its accuracy
+measured.
+
+1. simulate ``distance_m`` of front crawl (``strokelab simulate``);
+2. render it from the sample underwater side-window camera with coloured markers, the swim
+   slid along its lane so that its middle passes the camera (``strokelab render``);
+3. build the marker pose model (``strokelab model marker-pose``);
+4. track the video with it (``strokelab track``);
+5. compare the track with the render's ground truth on the keypoints visible in each frame:
+   median and 95th-percentile pixel error.
+
+Every argument is checked before the first step, and a demo that fails or is interrupted
+removes what it wrote (and its folder, if it made it).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import shutil
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+
+from common.errors import StrokelabError
+from common.files import check_writable
+from common.paths import sample_configs_dir
+from common.progress import Progress, report
+
+SUMMARY_KEYS = ("trajectory", "video", "truth", "camera", "model", "track", "frames",
+                "visible_keypoints", "tracked_keypoints", "median_error_px", "p95_error_px",
+                "total_s")
+STAGES = ("swim", "render", "model", "track", "check")
+
+
+def track_errors(track, truth) -> dict:
+    """Pixel errors of ``track`` against ``truth`` (Track2Ds of the same video, frame for frame)
+    over the keypoints the truth calls visible (score 1) and the track has: ``n`` visible,
+    ``tracked``, ``median_px``, ``p95_px`` (None when none is tracked)."""
+    if len(track) != len(truth):
+        raise StrokelabError(f"the track has {len(track)} frames, the truth {len(truth)}")
+    order = [track.names.index(n) for n in truth.names]
+    kp = track.keypoints[:, order]
+    visible = truth.scores > 0.5
+    have = visible & np.isfinite(kp).all(axis=2)
+    err = np.linalg.norm(kp - truth.keypoints, axis=2)[have]
+    return {"n": int(visible.sum()), "tracked": int(have.sum()),
+            "median_px": float(np.median(err)) if err.size else None,
+            "p95_px": float(np.percentile(err, 95)) if err.size else None}
+
+
+@contextlib.contextmanager
+def _all_or_nothing(out_dir: Path) -> Iterator[list[Path]]:
+    """Make ``out_dir`` if needed; yield the list the demo adds its files to. On any failure,
+    Ctrl-C included, remove those files (and the folder, if this made it)."""
+    made = not out_dir.exists()
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise StrokelabError(f"--out {out_dir}: cannot create the folder ({e.strerror or e})"
+                             ) from None
+    written: list[Path] = []
+    try:
+        check_writable(out_dir / "front_crawl.npz", flag="--out")
+        yield written
+    except BaseException:
+        for path in written:
+            path.unlink(missing_ok=True)
+        if made:
+            shutil.rmtree(out_dir, ignore_errors=True)
+        raise
+
+
+def run_demo(out_dir: Path, distance_m: float = 15.0, size: tuple[int, int] = (1280, 720),
+             fps: float = 30.0, progress: Progress | None = None) -> dict:
+    """Run the five steps into ``out_dir``; the summary (SUMMARY_KEYS). Reports the stages of
+    STAGES, each in its own unit (the swim in simulated seconds, render and track in frames)."""
+    from app.pipeline.render import run_render, sidecar_paths, video_camera
+    from app.pipeline.track import run_track
+    from sim.swim import SwimConfig, simulate
+    from vision.pose.marker_model import write_marker_model
+    from vision.tracking import Track2D
+
+    start = time.perf_counter()
+    out_dir = Path(out_dir)
+    camera_file = sample_configs_dir() / "cameras" / "side_window.toml"
+    video_camera(camera_file, size=size)  # a bad --size fails here, before the swim
+    config = SwimConfig(style="front_crawl", distance_m=distance_m)
+    with _all_or_nothing(out_dir) as written:
+        traj = out_dir / "front_crawl.npz"
+        video = out_dir / "front_crawl_side_window.mp4"
+        tracks = out_dir / "front_crawl_side_window.tracks.json"
+        model = out_dir / "marker_pose.onnx"
+        written += [traj, video, *sidecar_paths(video), model, model.with_suffix(".yaml"),
+                    tracks]
+        simulate(config, progress=progress).save(traj)
+        r = run_render(traj, camera_file, video, markers=True, fps=fps, size=size,
+                       at_camera=True, progress=progress)
+        report(progress, "model", 0, 1)
+        write_marker_model(model)
+        report(progress, "model", 1, 1)
+        run_track(video, model, tracks, camera=Path(r["camera"]), progress=progress)
+        report(progress, "check", 0, 1)
+        err = track_errors(Track2D.load(tracks), Track2D.load(Path(r["truth"])))
+        report(progress, "check", 1, 1)
+    return {"trajectory": str(traj), "video": str(video), "truth": r["truth"],
+            "camera": r["camera"], "model": str(model), "track": str(tracks),
+            "frames": r["frames"], "visible_keypoints": err["n"],
+            "tracked_keypoints": err["tracked"],
+            "median_error_px": _round(err["median_px"], 3),
+            "p95_error_px": _round(err["p95_px"], 3),
+            "total_s": round(time.perf_counter() - start, 1)}
+
+
+def _round(value: float | None, digits: int) -> float | None:
+    return None if value is None else round(value, digits)
