@@ -27,9 +27,9 @@ from steal import StealMeter
 from common.files import atomic_write_text
 from common.paths import sample_configs_dir
 from sim.swim import SwimConfig, simulate
-from vision.calibration.pool import load_pool
 from vision.camera import load_camera
 from vision.markers import load_palette
+from vision.pool import load_pool
 from vision.render import Motion, Renderer, load_render_config
 from vision.render.scene import swim_offset_m
 

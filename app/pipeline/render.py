@@ -74,10 +74,10 @@ def run_render(trajectory: Path, camera_path: Path, out: Path, *, camera_name: s
                progress: Progress | None = None) -> dict:
     """Render ``trajectory`` through the camera to ``out`` and its sidecars; the summary
     (SUMMARY_KEYS). Reports stage ``"render"`` in frames."""
-    from vision.calibration.pool import load_pool
     from vision.camera import save_cameras
     from vision.keypoints import SKELETON
     from vision.markers import load_palette
+    from vision.pool import load_pool
     from vision.render import Renderer, load_render_config
     from vision.tracking import Track2D
     from vision.video import Mp4Writer

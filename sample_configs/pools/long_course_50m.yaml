@@ -16,14 +16,6 @@ depth_m: 2.0          # water depth at the lane lines (FR 2: at least 2.0 m for 
 lanes: 10
 lane_width_m: 2.5
 
-# Pool extrinsics by PnP: a landmark whose reprojection is off by more than ransac_threshold_px
-# after RANSAC is an outlier (a mis-clicked or mis-named point) and is left out and reported.
-pnp:
-  ransac_threshold_px: 8.0
-  ransac_iterations: 1000
-  ransac_confidence: 0.999
-  warn_rms_px: 3.0          # warn when the fit's RMS error exceeds this
-
 landmarks:
   # Wall corners at the water line and on the bottom; right: y < 0.
   corner_start_right: [0.0, -12.5, 0.0]

@@ -18,13 +18,12 @@ import yaml
 from scipy.optimize import minimize_scalar
 
 from common.paths import sample_configs_dir
-from vision.calibration.pool import load_pool
 from vision.camera import N_WATER, load_camera
 from vision.errors import VisionError
 from vision.keypoints import SKELETON
+from vision.pool import load_pool
 from vision.render import Motion, Renderer, load_render_config
 from vision.render.optics import scaled_camera
-from vision.render.scene import lane_centres_y
 
 SIZE = (1280, 720)
 
@@ -45,7 +44,7 @@ def swim():
     cfg = load_render_config()
     pool = load_pool(cfg.pool)
     mid = len(tr.t) // 2
-    offset = np.array([25.0 - tr.keypoints[mid, 0, 0], lane_centres_y(pool)[cfg.lane], 0.0])
+    offset = np.array([25.0 - tr.keypoints[mid, 0, 0], pool.lane_centres_y()[cfg.lane], 0.0])
     motion = Motion(tr.t, tr.box_names, tr.box_pos, tr.box_quat, tr.box_half_size,
                     tr.keypoint_names, tr.keypoints, offset)
     return tr, motion, pool, cfg

@@ -17,20 +17,25 @@ from typer.testing import CliRunner
 
 from app.cli.calibrate import calibrate_app
 from common.errors import ConfigError
+from common.paths import sample_configs_dir
 from vision.calibration import (
     calibrate_intrinsics,
     load_board,
     load_landmarks,
-    load_pool,
     solve_pool_pose,
 )
 from vision.calibration.board import Detection
 from vision.calibration.intrinsics import calibrate_views, select_views
+from vision.calibration.pool import load_pnp_settings
 from vision.camera import Camera, load_camera, look_at, save_cameras
 from vision.errors import VisionError
+from vision.pool import load_pool
 
-ROOT = Path(__file__).resolve().parents[2]
-BOARDS = ROOT / "sample_configs" / "boards"
+CONFIGS = sample_configs_dir()
+BOARDS = CONFIGS / "boards"
+CAMERAS = CONFIGS / "cameras"
+SUMMARY_KEYS = {"rms_px", "rms_all_px", "landmarks_used", "landmarks_left_out",
+                "camera_position_m", "rvec", "tvec"}
 W, H = 960, 720
 K_TRUE = np.array([[820.0, 0.0, 487.0], [0.0, 815.0, 353.0], [0.0, 0.0, 1.0]])
 DIST_TRUE = np.array([-0.28, 0.11, 0.0008, -0.0006, -0.02])
@@ -299,10 +304,10 @@ def test_pool_pnp_recovers_the_camera_position(pool_name, pos, target, medium, s
     assert len(names) >= 12
     noisy = px + np.random.default_rng(0).normal(0, 0.3, px.shape)
     start = replace(true, rvec=np.zeros(3), tvec=np.zeros(3))
-    r = solve_pool_pose(start, P, noisy, names, pool.pnp)
+    r = solve_pool_pose(start, P, noisy, names)
     assert np.linalg.norm(r.camera.position_m - np.array(pos)) < 0.02
-    assert r.rms_px < 0.5 and not r.outliers
-    assert set(r.summary()) == {"rms_px", "camera_position_m", "rvec", "tvec"}
+    assert r.rms_px < 0.5 and not r.outliers and r.rms_all_px == r.rms_px
+    assert set(r.summary()) == SUMMARY_KEYS
 
 
 def test_pool_pnp_leaves_out_a_misclicked_landmark():
@@ -312,9 +317,94 @@ def test_pool_pnp_leaves_out_a_misclicked_landmark():
     names, P, px = _visible(true, pool, select)
     noisy = px + np.random.default_rng(1).normal(0, 0.3, px.shape)
     noisy[3] += (60.0, -45.0)
-    r = solve_pool_pose(true.with_pose(np.zeros(3), np.zeros(3)), P, noisy, names, pool.pnp)
+    r = solve_pool_pose(true.with_pose(np.zeros(3), np.zeros(3)), P, noisy, names)
     assert r.outliers == [names[3]] and r.errors_px[names[3]] > 50
     assert np.linalg.norm(r.camera.position_m - np.array(pos)) < 0.02
+    s = r.summary()
+    assert s["landmarks_used"] == len(names) - 1 and s["landmarks_left_out"] == [names[3]]
+    errors = np.array(list(r.errors_px.values()))
+    assert s["rms_all_px"] == pytest.approx(np.sqrt(np.mean(errors ** 2)))
+    assert s["rms_all_px"] > 50 / np.sqrt(len(names)) > s["rms_px"]
+
+
+def _deck_camera_posed(pos, target) -> Camera:
+    """The sample deck camera (its intrinsics and size) moved to ``pos`` looking at ``target``."""
+    deck = load_camera(CAMERAS / "deck.toml")
+    posed = look_at("deck", deck.size, 60.0, pos, target, medium="air")
+    assert np.allclose(posed.K, deck.K)  # the sample camera is a 60 degree lens
+    return replace(deck, rvec=posed.rvec, tvec=posed.tvec)
+
+
+def test_pool_pnp_refuses_a_pose_most_landmarks_disagree_with():
+    # 32 surface landmarks of the short-course pool seen by the sample deck camera, their pixels
+    # swapped pairwise: 15 still fit a camera 15 m along the pool (the pool repeats itself every
+    # 15 m of lane rope) with RMS 0.00 px; that was written as the camera, exit 0.
+    pool = load_pool("short_course_25m")
+    true = _deck_camera_posed((12.5, -30.0, 10.0), (12.5, 0.0, 0.0))
+    names, P, px = _visible(true, pool, lambda p: p[2] >= 0)
+    names, P, px = names[:32], P[:32], px[:32]
+    assert len(names) == 32
+    swapped = px.reshape(16, 2, 2)[:, ::-1].reshape(32, 2)
+    with pytest.raises(VisionError) as e:
+        solve_pool_pose(true.with_pose(np.zeros(3), np.zeros(3)), P, swapped, names)
+    disagree = ["corner_start_left", "corner_turn_left", "rope1_start", "rope1_15m_turn",
+                "rope2_start", "rope2_15m_turn", "rope3_start", "rope3_15m_turn", "rope4_start",
+                "rope4_15m_turn", "rope5_start", "rope5_15m_turn", "rope6_start",
+                "rope6_15m_turn", "rope7_start", "rope7_15m_turn", "rope8_start"]
+    assert set(disagree) <= set(names)
+    assert str(e.value) == (
+        "pool calibration: only 15 of the 32 landmarks fit one camera pose within 8 px, under "
+        "the 60% required (pool.min_inlier_share in calibration.yaml); the 17 that disagree: "
+        f"{', '.join(disagree)}. Check their names and pixels (two landmarks' pixels swapped, "
+        "a mark clicked for another, a landmarks file of another camera) and fix or remove "
+        "them: with so many in disagreement, the pose the others fit cannot be trusted")
+    # the same landmarks unswapped calibrate the camera
+    r = solve_pool_pose(true.with_pose(np.zeros(3), np.zeros(3)), P, px, names)
+    assert np.linalg.norm(r.camera.position_m - true.position_m) < 1e-3 and not r.outliers
+
+
+def test_pool_pnp_share_comes_from_the_calibration_config(tmp_path):
+    # 9 of 10 kept (90%): an error when the config asks for 95%
+    pool = load_pool("short_course_25m")
+    true = _deck_camera_posed((12.5, -30.0, 10.0), (12.5, 0.0, 0.0))
+    names, P, px = _visible(true, pool, lambda p: p[2] >= 0)
+    names, P, px = names[:10], P[:10], px[:10].copy()
+    px[3] += (40.0, 30.0)
+    cfg = tmp_path / "calibration.yaml"
+    cfg.write_text((CONFIGS / "calibration.yaml").read_text().replace(
+        "min_inlier_share: 0.6", "min_inlier_share: 0.95"))
+    start = true.with_pose(np.zeros(3), np.zeros(3))
+    r = solve_pool_pose(start, P, px, names)
+    assert r.outliers == [names[3]]
+    with pytest.raises(VisionError, match=rf"only 9 of the 10 landmarks fit one camera pose "
+                                          rf"within 8 px, under the 95% required .* the 1 that "
+                                          rf"disagree: {names[3]}\. "):
+        solve_pool_pose(start, P, px, names, load_pnp_settings(cfg))
+
+
+def test_pool_pnp_refuses_a_pose_resting_on_one_landmark():
+    # 8 points within 5 cm of one line along lane 1 and one point off it whose pixel is 80 px
+    # wrong: the camera turns about the line to fit that pixel too (2.2 m from the truth,
+    # RMS 0.58 px, exit 0 before)
+    cam = look_at("cam", (1280, 720), 80, (25.0, -18.0, 6.0), (25.0, 0.0, 0.0), medium="air")
+    P = np.array([[x, -8.75 + (0.05 if i % 2 else -0.05), 0.0]
+                  for i, x in enumerate(np.linspace(18, 32, 8))] + [[25.0, 3.75, 0.0]])
+    names = [f"p{i}" for i in range(len(P))]
+    px = cam.project_direct(P) + np.random.default_rng(0).normal(0, 0.3, (len(P), 2))
+    px[-1] += (0.0, 80.0)
+    with pytest.raises(VisionError) as e:
+        solve_pool_pose(cam.with_pose(np.zeros(3), np.zeros(3)), P, px, names)
+    assert str(e.value) == (
+        "pool calibration: the pose rests on p8 alone: the other 8 landmarks it fits lie "
+        "nearly on one line in the pool (their spread across it is 1.1% of their spread along "
+        "it, under pool.min_line_spread = 5% in calibration.yaml), so the camera can turn about "
+        "that line to fit any pixel of p8 and an error in it goes unseen; add landmarks off the "
+        "line (another lane's line end, a wall corner)")
+    # all of them nearly on the line (5 cm off it over 14 m): refused too
+    with pytest.raises(VisionError, match=r"the 8 landmarks that fit one pose \(p0, .*p7\) lie "
+                                          r"nearly on one line in the pool \(their spread "
+                                          r"across it is 1\.1% "):
+        solve_pool_pose(cam.with_pose(np.zeros(3), np.zeros(3)), P[:-1], px[:-1], names[:-1])
 
 
 def test_pool_pnp_needs_four_landmarks():
@@ -322,7 +412,7 @@ def test_pool_pnp_needs_four_landmarks():
     cam = look_at("cam", (1280, 720), 80, *UNDERWATER[1:4])
     names, P, px = _visible(cam, pool, UNDERWATER[4])
     with pytest.raises(VisionError, match=r"needs at least 4 landmarks .* got 3 "):
-        solve_pool_pose(cam, P[:3], px[:3], names[:3], pool.pnp)
+        solve_pool_pose(cam, P[:3], px[:3], names[:3])
 
 
 def test_pool_pnp_rejects_collinear_landmarks():
@@ -332,13 +422,13 @@ def test_pool_pnp_rejects_collinear_landmarks():
     names = [f"point {i}" for i in range(len(P))]
     px = cam.project_direct(P)
     with pytest.raises(VisionError, match="lie on one line in the pool"):
-        solve_pool_pose(cam, P, px, names, pool.pnp)
+        solve_pool_pose(cam, P, px, names)
     # non-collinear in the pool but seen edge-on: the camera sits in the plane of the points
     edge_on = look_at("cam", (1280, 720), 80, (-5.0, 0.0, 0.0), (25.0, 0.0, 0.0), medium="air")
     names = ["rope3_15m_start", "rope6_15m_start", "rope3_15m_turn", "rope6_15m_turn"]
     P = np.array([pool.landmarks[n] for n in names])
     with pytest.raises(VisionError, match="lie on one image line"):
-        solve_pool_pose(edge_on, P, edge_on.project_direct(P), names, pool.pnp)
+        solve_pool_pose(edge_on, P, edge_on.project_direct(P), names)
 
 
 @pytest.mark.parametrize(("pos", "target", "fov", "select"), [
@@ -354,7 +444,7 @@ def test_pool_pnp_through_the_water_surface(pos, target, fov, select):
     names, P = [n for n, k in zip(names, inside, strict=True) if k], P[inside]
     assert (P[:, 2] < 0).sum() >= 6
     px = px[inside] + np.random.default_rng(2).normal(0, 0.3, (len(P), 2))
-    r = solve_pool_pose(true.with_pose(np.zeros(3), np.zeros(3)), P, px, names, pool.pnp)
+    r = solve_pool_pose(true.with_pose(np.zeros(3), np.zeros(3)), P, px, names)
     assert r.refracted and not r.outliers and r.rms_px < 0.6
     assert np.linalg.norm(r.camera.position_m - np.array(pos)) < 0.02
 
@@ -421,7 +511,8 @@ def test_cli_pool_json(tmp_path):
         "--out", str(cam_file), "--json"])
     assert res.exit_code == 0, res.output
     data = json.loads(res.output)
-    assert set(data) == {"rms_px", "camera_position_m", "rvec", "tvec"}
+    assert set(data) == SUMMARY_KEYS and data["landmarks_left_out"] == []
+    assert data["landmarks_used"] == len(names) and data["rms_all_px"] == data["rms_px"]
     assert np.allclose(data["camera_position_m"], pos, atol=0.01)
     side = load_camera(cam_file, "side")
     assert np.allclose(side.position_m, pos, atol=0.01)
@@ -447,3 +538,15 @@ def test_shipped_configs_load():
     for name in ("long_course_50m", "short_course_25m"):
         pool = load_pool(name)
         assert pool.landmarks["corner_turn_left"] == (pool.length_m, pool.width_m / 2, 0.0)
+
+
+def test_pool_file_with_the_old_pnp_section_says_where_it_went(tmp_path):
+    path = tmp_path / "pool.yaml"
+    text = (CONFIGS / "pools" / "short_course_25m.yaml").read_text()
+    path.write_text(text.replace("landmarks:\n", "pnp:\n  warn_rms_px: 3.0\nlandmarks:\n", 1))
+    line = path.read_text().splitlines().index("pnp:") + 1
+    with pytest.raises(ConfigError) as e:
+        load_pool(path)
+    assert str(e.value) == (f"{path}:{line}: pnp: the PnP settings moved to calibration.yaml (its "
+                            "`pool:` section, in sample_configs/); remove `pnp:` from the pool "
+                            "file")

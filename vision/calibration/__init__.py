@@ -3,21 +3,20 @@
 - :mod:`.board`: board files (checkerboard, ChArUco) and their detection;
 - :mod:`.frames`: frames from a video or a folder of images;
 - :mod:`.intrinsics`: view selection, calibration with outlier rejection;
-- :mod:`.pool`: pool files, landmarks files and the camera pose by PnP.
+- :mod:`.pool`: landmarks files and the camera pose by PnP (the pool files themselves:
+  :mod:`vision.pool`).
 """
 
 from vision.calibration.board import Board, BoardConfig, Detection, load_board
 from vision.calibration.intrinsics import IntrinsicsResult, calibrate_intrinsics
 from vision.calibration.pool import (
     Landmarks,
-    PoolConfig,
     PoolPoseResult,
     calibrate_pool,
     load_landmarks,
-    load_pool,
     solve_pool_pose,
 )
 
-__all__ = ["Board", "BoardConfig", "Detection", "IntrinsicsResult", "Landmarks", "PoolConfig",
+__all__ = ["Board", "BoardConfig", "Detection", "IntrinsicsResult", "Landmarks",
            "PoolPoseResult", "calibrate_intrinsics", "calibrate_pool", "load_board",
-           "load_landmarks", "load_pool", "solve_pool_pose"]
+           "load_landmarks", "solve_pool_pose"]

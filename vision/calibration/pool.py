@@ -14,6 +14,10 @@ pixel of each landmark seen in one camera's image::
 The pose comes from ``cv2.solvePnPRansac`` on undistorted pixels, refined by Levenberg-Marquardt
 (``cv2.solvePnPRefineLM``) on the inliers; for a camera in air whose landmarks include
 underwater ones, it is refined again through the refracting projection ``Camera.project``.
+The settings are the ``pool:`` section of ``sample_configs/calibration.yaml``: a pose that fits
+fewer than ``min_inlier_share`` of the landmarks, or only landmarks nearly on one line, is an
+error naming the landmarks that disagree; the RMS error is reported over the landmarks used
+and over all of them. The pool's geometry is :mod:`vision.pool`.
 """
 
 from __future__ import annotations
@@ -33,56 +37,52 @@ from common.configio import Invalid, Strict
 from common.paths import sample_configs_dir
 from vision.camera import N_WATER, Camera
 from vision.errors import VisionError
+from vision.pool import MIN_LANDMARKS, PoolConfig, load_pool
 
 log = logging.getLogger(__name__)
 
 Positive = Annotated[float, Field(gt=0)]
-Vec3 = tuple[float, float, float]
+Share = Annotated[float, Field(gt=0, le=1)]
 
-MIN_POINTS = 4
+MIN_POINTS = MIN_LANDMARKS
 COLLINEAR_TOLERANCE_M = 0.01  # landmarks within 1 cm (rms) of one line count as collinear
 COLLINEAR_TOLERANCE_PX = 1.0  # and pixels within 1 px of one image line
-
-
+CONFIG_NAME = "calibration.yaml"
 
 
 class PnPSettings(Strict):
+    """The ``pool:`` section of ``sample_configs/calibration.yaml`` (see that file)."""
+
     ransac_threshold_px: Positive
     ransac_iterations: Annotated[StrictInt, Field(ge=1)]
     ransac_confidence: Annotated[float, Field(gt=0, lt=1)]
     warn_rms_px: Positive
+    min_inlier_share: Share
+    min_line_spread: Annotated[float, Field(ge=0, lt=1)]
 
 
-class PoolConfig(Strict):
-    """A pool file: its size (m), lanes, PnP settings and named landmarks (pool frame, m)."""
+class CalibrationConfig(Strict):
+    """``sample_configs/calibration.yaml``."""
 
-    name: str
-    length_m: Positive
-    width_m: Positive
-    depth_m: Positive
-    lanes: Annotated[StrictInt, Field(ge=1)]
-    lane_width_m: Positive
-    pnp: PnPSettings
-    landmarks: dict[str, Vec3] = Field(min_length=MIN_POINTS)
+    pool: PnPSettings
 
-    def check(self) -> None:
-        if self.lanes * self.lane_width_m > self.width_m + 1e-9:
-            raise Invalid(("lanes",), f"{self.lanes} lanes of {self.lane_width_m} m do not fit "
-                                      f"in a pool {self.width_m} m wide")
-        tol = 1e-6
-        for name, (x, y, z) in self.landmarks.items():
-            if not (-tol <= x <= self.length_m + tol and abs(y) <= self.width_m / 2 + tol
-                    and z >= -self.depth_m - tol):
-                raise Invalid(("landmarks", name),
-                              f"({x}, {y}, {z}) lies outside the pool (x 0..{self.length_m}, "
-                              f"y within +-{self.width_m / 2}, z above -{self.depth_m})")
+
+def default_calibration_config_path() -> Path:
+    return sample_configs_dir() / CONFIG_NAME
+
+
+def load_pnp_settings(path: Path | None = None) -> PnPSettings:
+    """The pool PnP settings (default: the ``pool:`` section of the shipped
+    ``calibration.yaml``), validated with file:line errors."""
+    return configio.load(CalibrationConfig,
+                         Path(path) if path else default_calibration_config_path()).pool
 
 
 class PointConfig(Strict):
     """One image point: a named landmark of the pool, or explicit pool coordinates (m)."""
 
     landmark: str | None = None
-    pool_m: Vec3 | None = None
+    pool_m: tuple[float, float, float] | None = None
     pixel: tuple[float, float]
 
     def check_at(self, loc: tuple) -> None:
@@ -112,27 +112,6 @@ class Landmarks:
     source: str
 
 
-def pools_dir() -> Path:
-    """``$STROKELAB_CONFIGS/pools`` or the repository's ``sample_configs/pools``."""
-    return sample_configs_dir() / "pools"
-
-
-def load_pool(ref: str | Path, relative_to: Path | None = None) -> PoolConfig:
-    """A pool file by name (``long_course_50m``, from :func:`pools_dir`) or by path (relative to
-    ``relative_to``'s folder when given)."""
-    ref = str(ref)
-    candidates = []
-    if relative_to is not None:
-        candidates.append(Path(relative_to).parent / ref)
-    candidates += [Path(ref), pools_dir() / ref, pools_dir() / f"{ref}.yaml"]
-    for path in candidates:
-        if path.is_file():
-            return configio.load(PoolConfig, path)
-    known = sorted(p.stem for p in pools_dir().glob("*.yaml"))
-    raise VisionError(f"no pool file {ref!r} (looked beside the landmarks file and in "
-                      f"{pools_dir()}, which has {', '.join(known) or 'none'})")
-
-
 def load_landmarks(path: Path) -> Landmarks:
     """Read a landmarks YAML and resolve landmark names through the pool file it names."""
     path = Path(path)
@@ -160,23 +139,45 @@ def load_landmarks(path: Path) -> Landmarks:
                      np.array(pixels, float).reshape(-1, 2), pool, str(path))
 
 
+def _finite_or_none(v: float) -> float | None:
+    return float(v) if np.isfinite(v) else None
+
+
 @dataclass(frozen=True)
 class PoolPoseResult:
-    """The posed camera, RMS reprojection error over the inliers (px), the error of every
-    landmark (px, by name) and the names RANSAC rejected."""
+    """The posed camera; ``rms_px`` the RMS reprojection error over the landmarks the pose was
+    fitted to, ``rms_all_px`` over every given landmark (inf when one projects behind the
+    camera); ``errors_px`` every landmark's error (px, by name; inf behind the camera) and
+    ``outliers`` the names RANSAC left out."""
 
     camera: Camera
     rms_px: float
     errors_px: dict[str, float]
     outliers: list[str] = field(default_factory=list)
     refracted: bool = False
+    rms_all_px: float = 0.0
+
+    @property
+    def landmarks_used(self) -> int:
+        return len(self.errors_px) - len(self.outliers)
 
     def summary(self) -> dict:
-        """The CLI's JSON: rms_px, camera_position_m, rvec, tvec."""
-        return {"rms_px": self.rms_px,
+        """The CLI's JSON: ``rms_px`` (over the landmarks used), ``rms_all_px`` (over all given;
+        null when one lies behind the camera), ``landmarks_used`` (count),
+        ``landmarks_left_out`` (names), ``camera_position_m``, ``rvec``, ``tvec``."""
+        return {"rms_px": self.rms_px, "rms_all_px": _finite_or_none(self.rms_all_px),
+                "landmarks_used": self.landmarks_used,
+                "landmarks_left_out": list(self.outliers),
                 "camera_position_m": [float(v) for v in self.camera.position_m],
                 "rvec": [float(v) for v in self.camera.rvec],
                 "tvec": [float(v) for v in self.camera.tvec]}
+
+
+def _line_spread(points: np.ndarray) -> float:
+    """The RMS spread of ``points [N,D]`` across their best-fitting line as a share of their
+    spread along it (0: on one line)."""
+    s = np.linalg.svd(points - points.mean(axis=0), compute_uv=False)
+    return float(np.sqrt(np.sum(s[1:] ** 2)) / s[0]) if s[0] > 0 else 0.0
 
 
 def _off_line_rms(points: np.ndarray) -> float:
@@ -248,10 +249,67 @@ def _project(camera: Camera, pool_m: np.ndarray, refracted: bool) -> np.ndarray:
     return camera.project(pool_m) if refracted else camera.project_direct(pool_m)
 
 
+def _check_kept(keep: np.ndarray, names: list[str], pool_m: np.ndarray, pixels: np.ndarray,
+                pnp: PnPSettings, where: str) -> None:
+    """Errors for a pose fitted to too few of the landmarks, or to a degenerate set of them."""
+    n, k = len(names), len(keep)
+    kept = set(keep.tolist())
+    outliers = [names[i] for i in range(n) if i not in kept]
+    if k < pnp.min_inlier_share * n:
+        raise VisionError(
+            f"{where}: only {k} of the {n} landmarks fit one camera pose within "
+            f"{pnp.ransac_threshold_px:g} px, under the {pnp.min_inlier_share:.0%} required "
+            f"(pool.min_inlier_share in {CONFIG_NAME}); the {n - k} that disagree: "
+            f"{', '.join(outliers)}. Check their names and pixels (two landmarks' pixels "
+            "swapped, a mark clicked for another, a landmarks file of another camera) and fix "
+            "or remove them: with so many in disagreement, the pose the others fit cannot be "
+            "trusted")
+    others = (f"; the others disagree with that pose ({', '.join(outliers)}): check them, or "
+              if outliers else "; ")
+    for points, what, why, hint in (
+            (pool_m, "in the pool", "the camera could turn about that line",
+             "add landmarks off the line (another lane's line end, a wall corner)"),
+            (pixels, "in the image", "the camera sees them nearly edge-on",
+             "add landmarks off that image line")):
+        spread, alone = _least_spread(points[keep], pnp.min_line_spread)
+        if spread >= pnp.min_line_spread:
+            continue
+        limit = (f"(their spread across it is {spread:.1%} of their spread along it, under "
+                 f"pool.min_line_spread = {pnp.min_line_spread:.0%} in {CONFIG_NAME})")
+        if alone is None:
+            raise VisionError(
+                f"{where}: the {k} landmarks that fit one pose "
+                f"({', '.join(names[i] for i in keep)}) lie nearly on one line {what} {limit}: "
+                f"{why}{others}{hint}")
+        lone = names[keep[alone]]
+        raise VisionError(
+            f"{where}: the pose rests on {lone} alone: the other {k - 1} landmarks it fits lie "
+            f"nearly on one line {what} {limit}, so the camera can turn about that line to fit "
+            f"any pixel of {lone} and an error in it goes unseen{others}{hint}")
+
+
+def _least_spread(points: np.ndarray, limit: float) -> tuple[float, int | None]:
+    """The :func:`_line_spread` of ``points [N,D]`` with None when it is under ``limit``; else
+    the least spread of the sets that leave out one point, and that point's index."""
+    spread, alone = _line_spread(points), None
+    if spread >= limit and len(points) > 3:
+        for i in range(len(points)):
+            s = _line_spread(np.delete(points, i, axis=0))
+            if s < spread:
+                spread, alone = s, i
+    return spread, alone
+
+
 def solve_pool_pose(camera: Camera, pool_m: np.ndarray, pixels: np.ndarray, names: list[str],
-                    pnp: PnPSettings, where: str = "pool calibration") -> PoolPoseResult:
+                    pnp: PnPSettings | None = None, where: str = "pool calibration"
+                    ) -> PoolPoseResult:
     """Pose of ``camera`` (its intrinsics kept) from ``pool_m [N,3]`` (m) seen at
-    ``pixels [N,2]`` (px)."""
+    ``pixels [N,2]`` (px); ``pnp`` defaults to the shipped :func:`load_pnp_settings`.
+
+    Raises :class:`VisionError` when no pose fits 4 landmarks, when the pose RANSAC finds fits
+    fewer than ``pnp.min_inlier_share`` of them, or when the ones it fits lie nearly on one
+    line (in the pool or in the image); the message names the landmarks that disagree."""
+    pnp = pnp if pnp is not None else load_pnp_settings()
     pool_m = np.asarray(pool_m, float).reshape(-1, 3)
     pixels = np.asarray(pixels, float).reshape(-1, 2)
     check_correspondences(camera, pool_m, pixels, names, where)
@@ -271,9 +329,9 @@ def solve_pool_pose(camera: Camera, pool_m: np.ndarray, pixels: np.ndarray, name
     if not ok or inliers is None or len(inliers) < MIN_POINTS:
         found = 0 if inliers is None else len(inliers)
         raise VisionError(f"{where}: no camera pose fits {MIN_POINTS} or more of the "
-                          f"{len(subset)} landmarks within {pnp.ransac_threshold_px} px (best: "
-                          f"{found}); check the landmark names against the image and the "
-                          "camera's intrinsics")
+                          f"{len(subset)} landmarks within {pnp.ransac_threshold_px:g} px "
+                          f"(best: {found}); check the landmark names against the image and "
+                          "the camera's intrinsics")
     keep = np.sort(subset[inliers.ravel()])
     if camera.fisheye:
         rvec, tvec = cv2.solvePnPRefineLM(straight[keep], ideal[keep], camera.K, None, rvec,
@@ -295,25 +353,33 @@ def solve_pool_pose(camera: Camera, pool_m: np.ndarray, pixels: np.ndarray, name
             raise VisionError(f"{where}: the fit through the water surface failed ({e}); give "
                               f"at least {MIN_POINTS} landmarks at the surface (lane-rope "
                               "ends, wall corners), spread over the image") from None
-    outliers = [names[i] for i in range(len(names)) if i not in set(keep.tolist())]
+    _check_kept(keep, names, pool_m, pixels, pnp, where)
+    kept = set(keep.tolist())
+    outliers = [names[i] for i in range(len(names)) if i not in kept]
     err = np.linalg.norm(_project(posed, pool_m, refracted) - pixels, axis=1)
+    err = np.where(np.isfinite(err), err, np.inf)  # behind the camera
     rms = float(np.sqrt(np.mean(err[keep] ** 2)))
+    rms_all = float(np.sqrt(np.mean(err ** 2)))
     depth = (pool_m[keep] @ posed.R.T + posed.tvec)[:, 2]
-    if (depth <= 0).any():
+    if (depth <= 0).any() or not np.isfinite(rms):
         raise VisionError(f"{where}: the best pose puts landmarks behind the camera; check the "
                           "landmark names and pixels")
     if outliers:
-        log.warning("%s: left out %d landmarks that do not fit (> %.1f px): %s", where,
-                    len(outliers), pnp.ransac_threshold_px, ", ".join(outliers))
+        log.warning("%s: left out %d of %d landmarks that do not fit (> %.1f px): %s; RMS "
+                    "%.2f px over the %d used, %.2f px over all", where, len(outliers),
+                    len(names), pnp.ransac_threshold_px, ", ".join(outliers), rms,
+                    len(keep), rms_all)
     if rms > pnp.warn_rms_px:
         log.warning("%s: reprojection RMS %.2f px exceeds %.1f px; check the landmarks and the "
                     "intrinsics", where, rms, pnp.warn_rms_px)
     return PoolPoseResult(camera=posed, rms_px=rms,
                           errors_px={n: float(e) for n, e in zip(names, err, strict=True)},
-                          outliers=outliers, refracted=refracted)
+                          outliers=outliers, refracted=refracted, rms_all_px=rms_all)
 
 
-def calibrate_pool(camera: Camera, landmarks: Landmarks) -> PoolPoseResult:
-    """:func:`solve_pool_pose` for a loaded landmarks file."""
+def calibrate_pool(camera: Camera, landmarks: Landmarks, pnp: PnPSettings | None = None
+                   ) -> PoolPoseResult:
+    """:func:`solve_pool_pose` for a loaded landmarks file; ``pnp`` defaults to the shipped
+    settings (``calibration.yaml``)."""
     return solve_pool_pose(camera, landmarks.pool_m, landmarks.pixels, landmarks.names,
-                           landmarks.pool.pnp, where=landmarks.source)
+                           pnp, where=landmarks.source)

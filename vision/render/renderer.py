@@ -22,10 +22,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vision.calibration.pool import PoolConfig
 from vision.camera import Camera
 from vision.errors import VisionError
 from vision.keypoints import SKELETON
+from vision.pool import PoolConfig
 from vision.render import optics
 from vision.render.config import RenderConfig
 from vision.render.gl import gl_camera_pose, intrinsics_camera, offscreen_renderer, pyrender

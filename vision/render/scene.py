@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vision.calibration.pool import PoolConfig
 from vision.errors import VisionError
+from vision.pool import PoolConfig
 from vision.render.config import RenderConfig
 
 #: Pool planes are cut into cells this big (m) so that an air camera's per-vertex refraction
@@ -66,19 +66,12 @@ def _merge(quads: list[tuple[np.ndarray, np.ndarray, np.ndarray]], rgb) -> MeshP
                     tuple(int(c) for c in rgb))
 
 
-def lane_centres_y(pool: PoolConfig) -> np.ndarray:
-    """[lanes] y (m) of each lane's centre line, lane 0 on the right (y < 0) facing the turn
-    wall, the lanes centred in the pool's width."""
-    first = -pool.lanes * pool.lane_width_m / 2 + pool.lane_width_m / 2
-    return first + pool.lane_width_m * np.arange(pool.lanes)
-
-
 def swim_offset_m(pool: PoolConfig, lane: int, keypoints: np.ndarray,
                   camera_x_m: float | None = None) -> np.ndarray:
     """[3] m added to a swim's own frame to place it in the pool: its y = 0 on the centre line
     of ``lane``; with ``camera_x_m``, also slid along the lane so that the body's mean position
     between the first and last of its ``keypoints [T,K,3]`` lies at the camera's x."""
-    lanes = lane_centres_y(pool)
+    lanes = pool.lane_centres_y()
     if not 0 <= lane < len(lanes):
         raise VisionError(f"render config: lane {lane} does not exist in pool {pool.name} "
                           f"(lanes 0-{len(lanes) - 1})")
@@ -107,7 +100,7 @@ def pool_meshes(pool: PoolConfig, cfg: RenderConfig) -> list[MeshPart]:
     w, t = cfg.lane_line_width_m, cfg.lane_t_length_m
     zb = -D + LIFT_M
     lines = []
-    for y in lane_centres_y(pool):
+    for y in pool.lane_centres_y():
         lines.append(quad((2.0, y - w / 2, zb), (L - 4.0, 0, 0), (0, w, 0)))   # along the lane
         for x in (2.0 - w / 2, L - 2.0 - w / 2):                               # the T bars
             lines.append(quad((x, y - t / 2, zb), (w, 0, 0), (0, t, 0)))
