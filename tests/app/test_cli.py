@@ -79,7 +79,8 @@ def test_console_script_usage_error_has_no_traceback():
     assert "Traceback" not in r.stderr
 
 
-SIMULATE_KEYS = {"style", "distance_m", "time_s", "reached_target", "mean_speed_mps",
+SIMULATE_KEYS = {"style", "distance_m", "time_s", "reached_target", "stop_reason",
+                 "mean_speed_mps",
                  "speed_cv", "stroke_rate_cpm", "stroke_length_m", "cycles", "max_roll_deg",
                  "realtime_factor", "voxels_per_axis", "fluid_model", "breathing"}
 
@@ -102,7 +103,8 @@ def test_simulate_json_has_exactly_the_keys_and_writes_the_trajectory(tmp_path, 
                                                              "than 0"),
     (["simulate", "--style", "front_crawl", "--target", "ten,5"], "--target takes X,Y"),
     (["simulate", "--style", "front_crawl", "--distance", "80"], "longer than the pool"),
-    (["simulate", "--style", "front_crawl", "--out", "run.txt"], "the file must end in .npz (like run.npz)"),
+    (["simulate", "--style", "front_crawl", "--out", "run.txt"],
+     "--out run.txt: the file must end in .npz (like run.npz)"),
 ])
 def test_simulate_bad_input(capsys, args, message):
     assert main(args) == 2
