@@ -25,6 +25,7 @@ from common.errors import ConfigError
 from vision.errors import VisionError
 from vision.keypoints import SKELETON, layouts_dir, load_layout
 from vision.pose import PersonPose, load_model
+from vision.pose.synthetic import brightness_heatmap_model
 
 COCO = load_layout("coco17")
 BLAZE = load_layout("blazepose33")
@@ -414,6 +415,24 @@ def test_a_model_that_fits_no_format_names_its_io_and_the_supported_formats(tmp_
     assert str(e.value) == (
         f"{path}: the model card says format 'simcc', but its input x has rank 2, not 4 (an "
         "image batch). The model has inputs: x [batch, 3] float32; outputs: y [batch, 3] float32")
+
+
+def test_a_card_input_size_that_contradicts_the_model_is_refused_on_load(tmp_path):
+    """A card saying 256x144 for a model fixed at 512x288 ended in an onnxruntime traceback at
+    the first frame of `track`; now load_model refuses it, naming both sizes and the fix."""
+    path = tmp_path / "pose.onnx"
+    onnx.save(brightness_heatmap_model((512, 288)), path)
+    card = tmp_path / "pose.yaml"
+    card.write_text("format: heatmap\nlayout: coco17\ninput:\n  size: [256, 144]\n")
+    with pytest.raises(VisionError) as e:
+        load_model(path)
+    assert str(e.value) == (
+        f"{path}: the model card {card} says input.size [256, 144] (256x144 px, w x h), but the "
+        "model's input input is fixed at 512x288 px ([1, 3, 288, 512]); set input.size: "
+        "[512, 288] in the card, or remove it (a fixed input size is read from the model)")
+    card.write_text("format: heatmap\nlayout: coco17\ninput:\n  size: [512, 288]\n")
+    people = load_model(path)(np.zeros((720, 1280, 3), np.uint8))
+    assert len(people) == 1 and people[0].keypoints.shape == (18, 2)
 
 
 def test_bad_files_and_cards_get_clear_errors(tmp_path):

@@ -21,7 +21,7 @@ import onnxruntime as ort
 from vision.errors import VisionError
 from vision.keypoints import Layout, layout_for_count, load_layout
 from vision.pose.adapters import ADAPTERS, Adapter, Mismatch
-from vision.pose.adapters.base import ONNX_DTYPES
+from vision.pose.adapters.base import ONNX_DTYPES, CardConflict
 from vision.pose.card import ModelCard, TensorInfo, card_beside, load_card
 from vision.pose.crop import Box, Warpable
 
@@ -60,11 +60,14 @@ def supported_formats() -> str:
 
 
 def _choose_adapter(path: Path, inputs: list[TensorInfo], outputs: list[TensorInfo],
-                    card: ModelCard) -> Adapter:
+                    card: ModelCard, card_path: Path | None = None) -> Adapter:
     io = describe_io(inputs, outputs)
+    conflict = f"{path}: the model card {card_path or ''}".rstrip() + " "
     if card.format is not None:
         try:
             return ADAPTERS[card.format](inputs, outputs, card)
+        except CardConflict as e:
+            raise VisionError(f"{conflict}{e}") from None
         except Mismatch as e:
             raise VisionError(f"{path}: the model card says format {card.format!r}, but {e}. "
                               f"The model has {io}") from None
@@ -78,6 +81,8 @@ def _choose_adapter(path: Path, inputs: list[TensorInfo], outputs: list[TensorIn
                           "describe it in a model card (--card, or a .yaml beside the .onnx)")
     try:
         return fits[0](inputs, outputs, card)
+    except CardConflict as e:
+        raise VisionError(f"{conflict}{e}") from None
     except Mismatch as e:
         raise VisionError(f"{path}: looks like a {fits[0].format} model, but {e}. "
                           f"The model has {io}") from None
@@ -123,7 +128,14 @@ class PoseModel:
         t0 = time.perf_counter()
         feeds, A = self.adapter.preprocess(image, box)
         t1 = time.perf_counter()
-        outs = self.session.run(self.adapter.output_names, feeds)
+        try:
+            outs = self.session.run(self.adapter.output_names, feeds)
+        except Exception as e:  # onnxruntime's own untyped errors, for a model it loaded
+            first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+            raise VisionError(f"pose model {self.path}: onnxruntime failed on an input of "
+                              f"{self.adapter.input.size[0]}x{self.adapter.input.size[1]} px "
+                              f"({first}); check the model card's input section against the "
+                              "model") from None
         t2 = time.perf_counter()
         people = []
         for raw in self.adapter.decode(outs, A):
@@ -153,7 +165,7 @@ def load_model(path: Path | str, card: Path | str | None = None) -> PoseModel:
         raise VisionError(f"{path}: onnxruntime cannot load this model ({first}); is it an "
                           "ONNX file?") from None
     inputs, outputs = _tensor_info(session.get_inputs()), _tensor_info(session.get_outputs())
-    adapter = _choose_adapter(path, inputs, outputs, mc)
+    adapter = _choose_adapter(path, inputs, outputs, mc, card_path)
     k = adapter.num_keypoints
     if mc.layout is not None:
         layout = load_layout(mc.layout)

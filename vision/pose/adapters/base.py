@@ -34,6 +34,11 @@ class Mismatch(Exception):
     """The model does not fit this adapter; the message says why (used in the user's error)."""
 
 
+class CardConflict(Exception):
+    """The model card contradicts the model itself (not a question of format); the message
+    (``says ...``, to follow "the model card") says what each says and how to fix the card."""
+
+
 @dataclass(frozen=True)
 class RawPose:
     """One person in the model's layout: ``keypoints [K,2]`` original px, ``scores [K]`` 0..1,
@@ -122,7 +127,17 @@ class Adapter:
         if t.dtype not in IMAGE_DTYPES:
             raise Mismatch(f"its input {t.name} is {t.dtype}, not a number type")
         h_ax, w_ax = (2, 3) if layout == "nchw" else (1, 2)
-        size = card.input.size or (t.dim(w_ax), t.dim(h_ax))
+        fixed = (t.dim(w_ax), t.dim(h_ax))  # None where dynamic
+        if card.input.size is not None and any(
+                f is not None and f != c for f, c in zip(fixed, card.input.size, strict=True)):
+            cw, ch = card.input.size
+            mw, mh = ("?" if f is None else f for f in fixed)
+            raise CardConflict(
+                f"says input.size [{cw}, {ch}] ({cw}x{ch} px, w x h), but the "
+                f"model's input {t.name} is fixed at {mw}x{mh} px ({list(t.shape)}); set "
+                f"input.size: [{mw}, {mh}] in the card, or remove it (a fixed input size is "
+                "read from the model)")
+        size = card.input.size or fixed
         if None in size:
             raise Mismatch(f"its input {t.name} has a dynamic height or width (give input.size "
                            "[w, h] in the card)")
