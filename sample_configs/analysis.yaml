@@ -1,0 +1,118 @@
+# The comparison's joint angles and tolerances (app/analysis; docs/analysis.md has the figure).
+#
+# Every angle is measured the same way on the observed track and on the reference projected
+# through the same camera, in the swimmer's frame of the image: x' the swimming direction (the
+# image is mirrored when the swimmer swims right to left), y' up (out of the water). An angle is
+# the signed rotation (counter-clockwise positive, in that frame) from the direction `from` to
+# the direction `to`, each given as two points [tail, head]; a point is a keypoint name or a
+# list of names (their mean: the hip centre is [l_hip, r_hip]); `from: water` is the water
+# line, pointing forward. Then:
+#   sign      +1 or -1, so that the angle grows in the direction its name says;
+#   body      true: the sign also flips for supine styles (backstroke), so that a flexion is
+#             positive whichever way the swimmer faces; false: tied to the water (trunk incline);
+#   offset_deg added after the sign (the ankle's neutral foot is 90 degrees to the shank);
+#   range_deg [lo, lo + 360): where the wrapped angle is reported. A swimming arm turns through
+#             the full circle every cycle, so any range has a cut: put it where the limb spends
+#             least time. Differences are always wrapped to (-180, 180], and a time series is
+#             unwrapped, so no angle ever jumps by 360.
+#   tolerance_deg how far from the reference an angle may be before it counts as a departure.
+# Names: `l_` and `r_` angles use the swimmer's own left and right keypoints; nothing is
+# swapped by the view.
+fault:
+  # A fault is a difference beyond the tolerance in at least this share of the cycles.
+  min_cycle_share: 0.5
+  # An angle whose plane (spanned by its two directions, on the placed reference) makes more
+  # than this with the image plane cannot be measured from this view: it is marked, not judged.
+  max_plane_tilt_deg: 60
+
+angles:
+  l_shoulder:  # flexion: 0 arm along the trunk toward the feet, 90 arm pointing down to the
+    # chest side (prone: toward the pool floor), 180 overhead, negative over the back
+    from: [[l_shoulder, r_shoulder], [l_hip, r_hip]]
+    to: [l_shoulder, l_elbow]
+    sign: 1
+    body: true
+    range_deg: [-90, 270]
+    tolerance_deg: 20
+  r_shoulder:
+    from: [[l_shoulder, r_shoulder], [l_hip, r_hip]]
+    to: [r_shoulder, r_elbow]
+    sign: 1
+    body: true
+    range_deg: [-90, 270]
+    tolerance_deg: 20
+  l_elbow:  # bend: 0 straight; positive the way anatomical flexion bends it in the body's
+    # sagittal plane (arm at the side: forearm to the chest side; arm overhead: toward the
+    # back). A high-elbow catch, the humerus turned inward, bends it the other way as seen
+    # from the side: negative
+    from: [l_shoulder, l_elbow]
+    to: [l_elbow, l_wrist]
+    sign: 1
+    body: true
+    range_deg: [-180, 180]
+    tolerance_deg: 20
+  r_elbow:
+    from: [r_shoulder, r_elbow]
+    to: [r_elbow, r_wrist]
+    sign: 1
+    body: true
+    range_deg: [-180, 180]
+    tolerance_deg: 20
+  l_hip:  # flexion: 0 thigh in line with the trunk, positive thigh toward the chest side
+    from: [[l_shoulder, r_shoulder], [l_hip, r_hip]]
+    to: [l_hip, l_knee]
+    sign: 1
+    body: true
+    range_deg: [-180, 180]
+    tolerance_deg: 15
+  r_hip:
+    from: [[l_shoulder, r_shoulder], [l_hip, r_hip]]
+    to: [r_hip, r_knee]
+    sign: 1
+    body: true
+    range_deg: [-180, 180]
+    tolerance_deg: 15
+  l_knee:  # flexion: 0 straight, positive heel toward the back of the thigh
+    from: [l_hip, l_knee]
+    to: [l_knee, l_ankle]
+    sign: -1
+    body: true
+    range_deg: [-180, 180]
+    tolerance_deg: 15
+  r_knee:
+    from: [r_hip, r_knee]
+    to: [r_knee, r_ankle]
+    sign: -1
+    body: true
+    range_deg: [-180, 180]
+    tolerance_deg: 15
+  l_ankle:  # plantarflexion: 0 foot at right angles to the shank, positive toes pointed
+    from: [l_knee, l_ankle]
+    to: [l_ankle, l_toe]
+    sign: -1
+    body: true
+    offset_deg: 90
+    range_deg: [-180, 180]
+    tolerance_deg: 20
+  r_ankle:
+    from: [r_knee, r_ankle]
+    to: [r_ankle, r_toe]
+    sign: -1
+    body: true
+    offset_deg: 90
+    range_deg: [-180, 180]
+    tolerance_deg: 20
+  trunk:  # incline against the water line: positive shoulders higher than hips
+    from: water
+    to: [[l_hip, r_hip], [l_shoulder, r_shoulder]]
+    sign: 1
+    body: false
+    range_deg: [-180, 180]
+    tolerance_deg: 8
+  head:  # against the trunk: 0 in line, positive lifted toward the back (prone: head up)
+    from: [[l_hip, r_hip], [l_shoulder, r_shoulder]]
+    to: [neck, head]
+    sign: 1
+    body: true
+    range_deg: [-180, 180]
+    tolerance_deg: 12
