@@ -49,3 +49,9 @@ multisample: 0
 # air camera's refraction, applied to vertices, bends them smoothly; triangles that cross the
 # surface are also cut along it, so each side bends on its own.
 refraction_cell_m: 0.08
+
+# The most memory one render may take, MB (1 MB = 2^20 bytes). A frame costs about 90 bytes per
+# pixel of its canvas (the image, or for a distorting lens its larger ideal image), plus 8 per
+# multisample: 1280x720 ~ 80 MB, 3840x2160 ~ 700 MB. A size beyond it is refused before anything
+# is allocated (10000x10000 would take 8.4 GB and swap the machine to a halt).
+memory_budget_mb: 4096

@@ -9,6 +9,7 @@ what lies behind, and bad input is refused clearly."""
 
 from __future__ import annotations
 
+import resource
 from dataclasses import replace
 
 import cv2
@@ -22,7 +23,8 @@ from vision.camera import N_WATER, load_camera
 from vision.errors import VisionError
 from vision.keypoints import SKELETON
 from vision.pool import load_pool
-from vision.render import Motion, Renderer, load_render_config
+from vision.render import Motion, Renderer, check_size, load_render_config
+from vision.render.gl import max_size_px
 from vision.render.optics import scaled_camera
 
 SIZE = (1280, 720)
@@ -180,3 +182,38 @@ def test_bad_input_is_refused(swim):
                  tr.keypoint_names[:-1], tr.keypoints[:, :-1])
     with pytest.raises(VisionError, match="the motion has no keypoints r_toe"):
         Renderer(_camera("deck"), few, pool, cfg, size=SIZE)
+
+
+def test_sizes_beyond_the_memory_budget_or_the_gl_limit_are_refused_before_allocating(swim):
+    """`render --size 10000x10000` allocated 9.6 GB and hung; `--size 17000x100` crashed with a
+    GLError. Both are refused before any per-pixel buffer or GL framebuffer exists."""
+    _, motion, pool, cfg = swim
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    with pytest.raises(VisionError) as e:
+        Renderer(_camera("deck"), motion, pool, cfg, size=(10000, 10000))
+    assert str(e.value) == (
+        "cannot render 10000x10000 px through camera 'deck': a frame would take about 8.4 GB of "
+        "memory (90 bytes per pixel of its 10000x10000 px canvas), over the budget of 4096 MB "
+        "(memory_budget_mb in render.yaml); choose a smaller size, at most about 6908x6908 at "
+        "this aspect, or raise the budget")
+    limit = max_size_px()
+    assert limit >= 4096  # GL guarantees far less, every Mesa gives 16384
+    with pytest.raises(VisionError) as e:
+        Renderer(_camera("deck"), motion, pool, cfg, size=(limit + 616, 100))
+    assert str(e.value) == (
+        f"cannot render {limit + 616}x100 px through camera 'deck': OpenGL here draws at most "
+        f"{limit} px on a side (GL_MAX_RENDERBUFFER_SIZE, GL_MAX_VIEWPORT_DIMS); choose a size "
+        f"within {limit // 2 * 2}x{int(100 * limit / (limit + 616)) // 2 * 2}")
+    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before < 100_000  # kB
+    # the check alone, as the app runs it before simulating: the camera's lens counts
+    assert check_size(SIZE, _camera("deck"), cfg) == SIZE
+    w, h = limit // 16 * 16, limit // 16 * 9
+    with pytest.raises(VisionError, match=rf"cannot render {w}x{h} px through camera "
+                                          r"'side_window' \(its lens needs a \d+x\d+ px canvas\): "
+                                          rf"OpenGL here draws at most {limit} px on a side"):
+        check_size((w, h), _camera("side_window_distorted"),
+                   cfg.model_copy(update={"memory_budget_mb": 10**6}))
+    small = cfg.model_copy(update={"memory_budget_mb": 64})
+    with pytest.raises(VisionError, match=r"cannot render 1280x720 px: a frame would take about "
+                                          r"0\.1 GB .* over the budget of 64 MB "):
+        check_size(SIZE, cfg=small)

@@ -6,11 +6,13 @@
 - :mod:`.scene`: the pool's meshes;
 - :mod:`.optics`: what a camera sees of the water: refraction of vertices for air cameras,
   lens distortion after rendering, the water's fade and surface;
-- :mod:`.renderer`: frames, depth and keypoint visibility.
+- :mod:`.renderer`: frames, depth and keypoint visibility; :func:`check_size`, what a size
+  needs (memory, the GL's largest framebuffer), checked before anything is allocated.
 """
 
 from vision.render.config import RenderConfig, load_render_config
 from vision.render.motion import Motion
-from vision.render.renderer import RenderedFrame, Renderer
+from vision.render.renderer import RenderedFrame, Renderer, check_size
 
-__all__ = ["Motion", "RenderConfig", "RenderedFrame", "Renderer", "load_render_config"]
+__all__ = ["Motion", "RenderConfig", "RenderedFrame", "Renderer", "check_size",
+           "load_render_config"]

@@ -50,6 +50,7 @@ from vision.camera import Camera
 from vision.errors import VisionError
 from vision.render import optics
 from vision.render.gl import gl_camera_pose, intrinsics_camera, offscreen_renderer, pyrender
+from vision.render.renderer import check_size
 
 log = logging.getLogger(__name__)
 
@@ -354,9 +355,11 @@ def render_board_views(board: Board, camera: Camera, views: int, out_dir: Path,
     view on llvmpipe, plus 1.7 s to map a distorted lens (:func:`optics.canvas_for`).
 
     Raises VisionError for a bad board, camera, view count or seed, an unwritable
-    ``out_dir`` or a foreign ``poses.json`` in it, a lens too distorted to render, or a board
-    that cannot fit the image."""
+    ``out_dir`` or a foreign ``poses.json`` in it, a lens too distorted to render, a size beyond
+    the memory budget or the GL's limit (:func:`vision.render.check_size`), or a board that
+    cannot fit the image."""
     _check_inputs(board, camera, views, seed)
+    check_size(None, camera, samples=MULTISAMPLE)  # before the folder or any pixel buffer
     views, seed = int(views), int(seed)
     out_dir = Path(out_dir)
     _prepare_folder(out_dir)

@@ -53,6 +53,7 @@ class RenderConfig(Strict):
     light: Light
     multisample: Literal[0, 2, 4, 8]
     refraction_cell_m: Positive
+    memory_budget_mb: Annotated[StrictInt, Field(ge=64)]
 
 
 def default_render_config_path() -> Path:

@@ -17,6 +17,9 @@ from vision.errors import VisionError
 #: The offscreen renderers open now (ids): one at a time.
 _live: set[int] = set()
 
+#: The largest framebuffer side this OpenGL draws (px), once known (:func:`max_size_px`).
+_max_size_px: int | None = None
+
 #: OpenGL cameras look down -z with y up; OpenCV's down +z with y down.
 _FLIP_YZ = np.diag([1.0, -1.0, -1.0])
 
@@ -56,6 +59,25 @@ def _use_samples(samples: int) -> None:
     prr.glRenderbufferStorageMultisample = storage
 
 
+def _query_max_size_px() -> int:
+    """The least of GL_MAX_RENDERBUFFER_SIZE and GL_MAX_VIEWPORT_DIMS in the current context."""
+    from OpenGL import GL
+
+    viewport = GL.glGetIntegerv(GL.GL_MAX_VIEWPORT_DIMS)
+    return int(min(int(GL.glGetIntegerv(GL.GL_MAX_RENDERBUFFER_SIZE)), *map(int, viewport)))
+
+
+def max_size_px() -> int:
+    """The largest width or height (px) this OpenGL can render (the least of
+    GL_MAX_RENDERBUFFER_SIZE and GL_MAX_VIEWPORT_DIMS; 16384 on Mesa's llvmpipe). Queried once
+    per process, in a 1x1 context opened and closed for it (~0.25 s after pyrender's import),
+    or when the first renderer opens."""
+    global _max_size_px
+    if _max_size_px is None:
+        offscreen_renderer(1, 1).delete()
+    return int(_max_size_px)
+
+
 def offscreen_renderer(width: int, height: int, raw: bool = False, samples: int = 4):
     """A pyrender OffscreenRenderer of ``width`` x ``height`` px; a clear error without EGL.
 
@@ -72,11 +94,19 @@ def offscreen_renderer(width: int, height: int, raw: bool = False, samples: int 
         raise VisionError("an offscreen renderer is already open in this process; close it "
                           "first (Renderer.close(), or use it in a `with` block): pyrender's "
                           "EGL contexts do not coexist here")
+    global _max_size_px
     try:
         r = pr.OffscreenRenderer(int(width), int(height))
     except Exception as e:  # EGL's own errors are untyped and cryptic
         raise VisionError(f"cannot open an offscreen EGL context ({type(e).__name__}: {e}); "
                           f"{EGL_HELP}") from None
+    if _max_size_px is None:  # the context is current: the limit costs nothing now
+        _max_size_px = _query_max_size_px()
+    if max(width, height) > _max_size_px:  # before any framebuffer is allocated
+        r.delete()
+        raise VisionError(f"cannot render {width}x{height} px: OpenGL here draws at most "
+                          f"{_max_size_px} px on a side (GL_MAX_RENDERBUFFER_SIZE, "
+                          "GL_MAX_VIEWPORT_DIMS); choose a smaller size")
     _live.add(id(r))
     delete = r.delete
 

@@ -161,6 +161,25 @@ def canvas_for(camera: Camera) -> Canvas:
     return Canvas((int(cw), int(ch)), K, map_x, map_y)
 
 
+def canvas_size(camera: Camera) -> tuple[int, int]:
+    """The (w, h) px of :func:`canvas_for`'s canvas, estimated from the image's border alone
+    (cheap at any size; a lens's ideal image is widest along the border), before allocating
+    anything per pixel."""
+    w, h = camera.size
+    if not np.any(camera.dist):
+        return (int(w), int(h))
+    n = 64  # points per edge
+    u, v = np.linspace(0, w - 1, n), np.linspace(0, h - 1, n)
+    border = np.concatenate([np.stack([u, np.zeros(n)], 1), np.stack([u, np.full(n, h - 1)], 1),
+                             np.stack([np.zeros(n), v], 1), np.stack([np.full(n, w - 1), v], 1)])
+    ideal = camera.undistort_pixels(border)
+    if not np.isfinite(ideal).all():
+        raise VisionError(f"camera {camera.name!r}: its distortion cannot be undone over the "
+                          "whole image; check the distortion coefficients")
+    cw, ch = (np.ceil(ideal.max(axis=0)) - np.floor(ideal.min(axis=0)) + 5).astype(int)
+    return (max(int(cw), int(w)), max(int(ch), int(h)))
+
+
 @dataclass(frozen=True)
 class WaterView:
     """Per canvas pixel: ``ray_norm [h,w]`` (distance along the ray per metre of depth z) and

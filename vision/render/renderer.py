@@ -28,7 +28,13 @@ from vision.keypoints import SKELETON
 from vision.pool import PoolConfig
 from vision.render import optics
 from vision.render.config import RenderConfig
-from vision.render.gl import gl_camera_pose, intrinsics_camera, offscreen_renderer, pyrender
+from vision.render.gl import (
+    gl_camera_pose,
+    intrinsics_camera,
+    max_size_px,
+    offscreen_renderer,
+    pyrender,
+)
 from vision.render.motion import Motion, box_surface
 from vision.render.scene import pool_meshes
 
@@ -45,6 +51,66 @@ VISIBILITY_MARGIN_M = 0.025
 ZFAR_M = 200.0  # the GL far plane: beyond any pool
 #: pull_m and radius_m when no markers are drawn: the sample palette's.
 DEFAULT_PULL_M, DEFAULT_RADIUS_M = 0.15, 0.035
+#: Memory one frame takes per canvas pixel (bytes): the framebuffer as read, the shading pass,
+#: the water view's per-pixel rays, the output image and depth, the lens remap. Measured
+#: (peak RSS, both sample cameras, markers, no multisampling): 2560x1440 and 3840x2160 differ by
+#: 90 bytes per added pixel, over ~110 MB of fixed cost. Each multisample adds a colour and a
+#: depth sample (4 + 4 bytes).
+BYTES_PER_CANVAS_PX = 90
+BYTES_PER_SAMPLE_PX = 8
+
+
+def check_size(size: tuple[int, int] | None, camera: Camera | None = None,
+               cfg: RenderConfig | None = None, *, samples: int | None = None
+               ) -> tuple[int, int]:
+    """Check, before anything is allocated or simulated, that frames of ``size`` (w, h) px
+    (default: the camera's own) can be rendered: through ``camera`` (its lens may need a larger
+    canvas), within ``cfg.memory_budget_mb`` (default: the shipped render.yaml) with
+    ``samples`` per pixel (default ``cfg.multisample``), and within this OpenGL's largest
+    framebuffer (:func:`vision.render.gl.max_size_px`, queried once per process). Returns the
+    size; raises :class:`VisionError` naming the limit."""
+    if size is None:
+        if camera is None:
+            raise VisionError("check_size needs a size or a camera")
+        size = camera.size
+    try:
+        w, h = (int(v) for v in size)
+    except (TypeError, ValueError):
+        raise VisionError(f"an image size is (width, height) in px, got {size!r}") from None
+    if w < 1 or h < 1:
+        raise VisionError(f"cannot render {w}x{h} px: width and height must be at least 1 px")
+    if cfg is None:
+        from vision.render.config import load_render_config
+
+        cfg = load_render_config()
+    samples = cfg.multisample if samples is None else int(samples)
+    through = ""
+    cw, ch = w, h
+    if camera is not None:
+        through = f" through camera {camera.name!r}"
+        cw, ch = optics.canvas_size(optics.scaled_camera(camera, (w, h)))
+    need = cw * ch * (BYTES_PER_CANVAS_PX + BYTES_PER_SAMPLE_PX * samples)
+    budget = cfg.memory_budget_mb * 2**20
+    if need > budget:
+        scale = np.sqrt(budget / need)
+        sw, sh = max(2, int(w * scale) // 2 * 2), max(2, int(h * scale) // 2 * 2)
+        canvas = "its" if (cw, ch) == (w, h) else "the lens's"
+        raise VisionError(
+            f"cannot render {w}x{h} px{through}: a frame would take about {need / 2**30:.1f} GB "
+            f"of memory ({BYTES_PER_CANVAS_PX + BYTES_PER_SAMPLE_PX * samples} bytes per pixel "
+            f"of {canvas} {cw}x{ch} px canvas), over the budget of "
+            f"{cfg.memory_budget_mb} MB (memory_budget_mb in render.yaml); choose a smaller "
+            f"size, at most about {sw}x{sh} at this aspect, or raise the budget")
+    limit = max_size_px()
+    if max(cw, ch) > limit:
+        scale = min(limit / cw, limit / ch)
+        sw, sh = int(w * scale) // 2 * 2, int(h * scale) // 2 * 2
+        lens = "" if (cw, ch) == (w, h) else f" (its lens needs a {cw}x{ch} px canvas)"
+        raise VisionError(
+            f"cannot render {w}x{h} px{through}{lens}: OpenGL here draws at most {limit} px on "
+            f"a side (GL_MAX_RENDERBUFFER_SIZE, GL_MAX_VIEWPORT_DIMS); choose a size within "
+            f"{sw}x{sh}")
+    return (w, h)
 
 
 @dataclass(frozen=True)
@@ -135,6 +201,7 @@ class Renderer:
                               f"z = {self.camera.position_m[2]:.3f} m, above the surface: set "
                               "medium = \"air\" or fix its pose")
         self._znear = near_plane_m(self.camera, pool)  # checked before any EGL context exists
+        check_size(None, self.camera, cfg)  # before anything is allocated per pixel
         self.canvas = optics.canvas_for(self.camera)
         self.water = optics.water_view(self.camera, self.canvas, cfg)
         self._pr = pyrender()
