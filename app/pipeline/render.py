@@ -58,9 +58,12 @@ def video_camera(camera_path: Path, camera_name: str | None = None,
     """The camera a video is rendered through: loaded, scaled to ``size`` (default: its own)
     and checked for what the renderer and the MP4 writer can take, before any work."""
     from vision.camera import load_camera
+    from vision.render import check_size
     from vision.render.optics import scaled_camera
 
-    camera = scaled_camera(load_camera(camera_path, camera_name), size)
+    camera = load_camera(camera_path, camera_name)
+    check_size(size, camera)  # within the GL framebuffer and the memory budget
+    camera = scaled_camera(camera, size)
     w, h = (int(v) for v in camera.size)
     if w % 2 or h % 2:
         raise StrokelabError(f"a {w}x{h} px video: H.264 in yuv420p (what browsers play) needs "

@@ -83,6 +83,8 @@ def test_an_unwritable_output_fails_before_any_work(command, read_only_dir, tmp_
 @pytest.mark.parametrize(("args", "message"), [
     (["--size", "641x361"], "needs an even width and height; give --size 642x362"),
     (["--size", "wide"], "--size 'wide': give WIDTHxHEIGHT in pixels"),
+    (["--size", "10000x10000"], "(memory_budget_mb in render.yaml); choose a smaller size"),
+    (["--size", "17000x100"], "OpenGL here draws at most"),
 ])
 def test_demo_checks_its_arguments_before_the_swim_and_leaves_nothing(tmp_path, args, message):
     out = tmp_path / "demo"
