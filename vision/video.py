@@ -18,7 +18,8 @@ ends before the frame count its header declares (a truncated or damaged file) ra
 :class:`~vision.errors.VisionError` saying so.
 
 Writing (:class:`Mp4Writer`, :func:`write_video`) pipes BGR frames to the ffmpeg binary that
-imageio-ffmpeg ships: libx264, ``yuv420p`` (the pixel format browsers play), ``-movflags
+imageio-ffmpeg ships (a child process of ours, ended and reaped on any error or interrupt):
+libx264, ``yuv420p`` (the pixel format browsers play), ``-movflags
 +faststart`` (the ``moov`` index before the ``mdat`` media data, so playback starts before the
 whole file has arrived). yuv420p needs even dimensions: an odd width or height is padded by one
 replicated edge pixel. The file appears whole or not at all (written to a temporary file beside
@@ -37,9 +38,11 @@ import queue
 import re
 import struct
 import subprocess
+import tempfile
 import threading
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
+from fractions import Fraction
 from functools import cached_property
 from pathlib import Path
 
@@ -418,13 +421,28 @@ def video_info(path: Path) -> VideoInfo:
 # --------------------------------------------------------------------------------------------
 
 
+def _end_process(proc: subprocess.Popen, timeout_s: float = 2.0) -> None:
+    """Stop a child process now and reap it: SIGTERM, a wait of ``timeout_s``, then SIGKILL."""
+    if proc.poll() is None:
+        proc.terminate()
+        try:
+            proc.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+    with contextlib.suppress(OSError, ValueError):
+        proc.stdin.close()  # after the end: a flush into a dead pipe only fails
+
+
 class Mp4Writer:
     """Write BGR frames [H,W,3] uint8 to a browser-playable H.264 MP4 (see the module docstring).
 
     ``size`` is (width, height) px; every frame must have it. ``crf`` is x264's constant rate
     factor (0 lossless .. 51 worst; 18 is visually lossless), ``preset`` its speed/size
-    trade-off. Use as a context manager: the file appears on a clean exit and nothing is left
-    behind on an error.
+    trade-off. Use as a context manager: the file appears on a clean exit. On any exception,
+    KeyboardInterrupt, SystemExit and the CLI's ``Interrupted`` (SIGTERM) included, the ffmpeg
+    child is ended (SIGTERM, 2 s, SIGKILL) and reaped, and its temporary file removed: nothing
+    is left behind. ffmpeg runs in its own session, so a Ctrl-C reaches it only through us.
     """
 
     def __init__(self, path: Path, fps: float, size: tuple[int, int], *, crf: int = 18,
@@ -444,29 +462,59 @@ class Mp4Writer:
                      w, h, *self.out_size)
         self._crf, self._preset = crf, preset
         self._atomic = None
-        self._gen = None
+        self._proc: subprocess.Popen | None = None
+        self._stderr = None
         self.frames_written = 0
 
-    def __enter__(self) -> Mp4Writer:
+    def _command(self, tmp: Path) -> list[str]:
         import imageio_ffmpeg
 
-        self._atomic = atomic_path(self.path)
+        rate = Fraction(self.fps).limit_denominator(100000)
+        return [imageio_ffmpeg.get_ffmpeg_exe(), "-hide_banner", "-nostats", "-loglevel",
+                "error", "-y", "-f", "rawvideo", "-vcodec", "rawvideo", "-s",
+                f"{self.out_size[0]}x{self.out_size[1]}", "-pix_fmt", "bgr24", "-r", str(rate),
+                "-i", "-", "-an", "-vcodec", "libx264", "-pix_fmt", "yuv420p",
+                "-crf", str(self._crf), "-preset", self._preset,
+                "-sws_flags", "accurate_rnd+full_chroma_int", "-movflags", "+faststart",
+                "-f", "mp4", str(tmp)]
+
+    def __enter__(self) -> Mp4Writer:
+        atomic = atomic_path(self.path)
         try:
-            tmp = self._atomic.__enter__()
+            tmp = atomic.__enter__()
         except OSError as e:
             raise VisionError(f"cannot write {self.path}: {e.strerror or e}") from None
-        self._gen = imageio_ffmpeg.write_frames(
-            str(tmp), self.out_size, pix_fmt_in="bgr24", pix_fmt_out="yuv420p", fps=self.fps,
-            codec="libx264", quality=None, macro_block_size=1, ffmpeg_log_level="error",
-            output_params=["-crf", str(self._crf), "-preset", self._preset,
-                           "-sws_flags", "accurate_rnd+full_chroma_int",
-                           "-movflags", "+faststart", "-f", "mp4"])
-        self._gen.send(None)
+        try:
+            self._stderr = tempfile.TemporaryFile()
+            self._proc = subprocess.Popen(self._command(tmp), stdin=subprocess.PIPE,
+                                          stdout=subprocess.DEVNULL, stderr=self._stderr,
+                                          start_new_session=True)
+        except BaseException as e:
+            self._close_stderr()
+            atomic.__exit__(type(e), e, e.__traceback__)  # removes the temporary file
+            if isinstance(e, OSError):
+                raise VisionError(f"cannot write {self.path}: ffmpeg does not start "
+                                  f"({e.strerror or e})") from None
+            raise
+        self._atomic = atomic
         return self
+
+    def _ffmpeg_said(self) -> str:
+        """The last line ffmpeg wrote to its stderr, or ''."""
+        if self._stderr is None:
+            return ""
+        self._stderr.seek(0)
+        lines = self._stderr.read().decode("utf-8", "replace").strip().splitlines()
+        return lines[-1].strip() if lines else ""
+
+    def _close_stderr(self) -> None:
+        stderr, self._stderr = self._stderr, None
+        if stderr is not None:
+            stderr.close()
 
     def write(self, image: np.ndarray) -> None:
         """Append one frame [H,W,3] uint8 BGR (or [H,W] gray)."""
-        if self._gen is None:
+        if self._proc is None:
             raise RuntimeError("Mp4Writer.write outside its `with` block")
         image = np.asarray(image)
         if image.ndim == 2:
@@ -479,24 +527,45 @@ class Mp4Writer:
         if self.out_size != self.size:
             image = cv2.copyMakeBorder(image, 0, self.out_size[1] - h, 0, self.out_size[0] - w,
                                        cv2.BORDER_REPLICATE)
-        self._gen.send(np.ascontiguousarray(image))
+        try:
+            self._proc.stdin.write(memoryview(np.ascontiguousarray(image)).cast("B"))
+        except (BrokenPipeError, ValueError, OSError):
+            _end_process(self._proc)
+            said = self._ffmpeg_said()
+            raise VisionError(f"cannot write {self.path}: ffmpeg stopped at frame "
+                              f"{self.frames_written} (exit {self._proc.returncode}"
+                              f"{': ' + said if said else ''})") from None
         self.frames_written += 1
 
     def __exit__(self, exc_type, exc, tb) -> None:
-        gen, self._gen = self._gen, None
+        proc, self._proc = self._proc, None
         atomic, self._atomic = self._atomic, None
+        if proc is None or atomic is None:
+            return
         try:
-            if gen is not None:
-                gen.close()  # waits for ffmpeg to finish the file
-            if exc_type is None and self.frames_written == 0:
+            if exc_type is not None:
+                _end_process(proc)
+            elif self.frames_written == 0:
+                _end_process(proc)
                 raise VisionError(f"{self.path}: no frames were written; a video needs at "
                                   f"least one")
-        except BaseException as e:
-            atomic.__exit__(type(e), e, e.__traceback__)
-            if isinstance(e, VisionError):
-                raise
-            raise VisionError(f"cannot write {self.path}: ffmpeg failed ({e})") from None
-        atomic.__exit__(exc_type, exc, tb)
+            else:
+                try:
+                    proc.stdin.close()  # ffmpeg finishes the file (its index goes first)
+                except OSError:
+                    pass
+                code = proc.wait()
+                if code != 0:
+                    said = self._ffmpeg_said()
+                    raise VisionError(f"cannot write {self.path}: ffmpeg failed (exit {code}"
+                                      f"{': ' + said if said else ''})")
+        except BaseException as e:  # an error, or an interrupt while ffmpeg finishes
+            _end_process(proc)
+            self._close_stderr()
+            atomic.__exit__(type(e), e, e.__traceback__)  # removes the temporary file
+            raise
+        self._close_stderr()
+        atomic.__exit__(exc_type, exc, tb)  # renamed into place, or removed on an error
 
 
 def write_video(path: Path, frames: Iterable[np.ndarray], fps: float, **kw) -> Path:

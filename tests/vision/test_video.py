@@ -4,10 +4,17 @@ that are not videos or are truncated, with no output left behind by a failed wri
 
 from __future__ import annotations
 
+import os
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
 import cv2
 import numpy as np
 import pytest
 
+from common.errors import Interrupted
 from vision.errors import VisionError
 from vision.video import (
     Frame,
@@ -119,6 +126,81 @@ def test_failed_write_leaves_nothing(tmp_path):
     with pytest.raises(VisionError, match="no frames"):
         write_video(out, [], FPS)
     assert not out.exists()
+
+
+def _children() -> set[int]:
+    """The pids of this process's children (zombies too: a child not yet reaped is listed)."""
+    pids: set[int] = set()
+    for task in Path("/proc/self/task").iterdir():
+        pids |= {int(p) for p in (task / "children").read_text().split()}
+    return pids
+
+
+def test_any_exception_ends_ffmpeg_and_removes_the_temporary_file(tmp_path):
+    before = _children()
+    for exc in (RuntimeError("boom"), KeyboardInterrupt(), SystemExit(3), Interrupted(15)):
+        with pytest.raises(type(exc)), Mp4Writer(tmp_path / "v.mp4", FPS, (W, H)) as w:
+            ffmpeg = w._proc.pid
+            assert ffmpeg in _children() - before
+            w.write(_frame(0))
+            raise exc
+        assert list(tmp_path.iterdir()) == [] and _children() == before
+
+
+_SIGTERM_WRITER = """
+import signal, sys, numpy as np
+from common.errors import Interrupted
+from vision.video import Mp4Writer
+
+def stop(signum, frame):
+    raise Interrupted(signum)
+
+signal.signal(signal.SIGTERM, stop)
+try:
+    with Mp4Writer(sys.argv[1], 25.0, (320, 240)) as w:
+        frame = np.zeros((240, 320, 3), np.uint8)
+        i = 0
+        while True:
+            frame[:] = i % 256
+            w.write(frame)
+            i += 1
+            if i == 5:
+                print(w._proc.pid, flush=True)
+except Interrupted:
+    import pathlib
+    tasks = pathlib.Path("/proc/self/task").iterdir()
+    left = [p for t in tasks for p in (t / "children").read_text().split()]
+    print("children", *left, flush=True)
+    sys.exit(143)
+"""
+
+
+def test_sigterm_while_writing_leaves_no_file_and_no_ffmpeg(tmp_path):
+    """SIGTERM during `render` left `.v.mp4.*.tmp` and a live ffmpeg behind. The CLI turns
+    SIGTERM into an exception (common.errors.Interrupted); the writer ends ffmpeg and removes
+    its temporary file on it."""
+    script = tmp_path / "writer.py"
+    script.write_text(_SIGTERM_WRITER)
+    out = tmp_path / "out" / "v.mp4"
+    out.parent.mkdir()
+    root = Path(__file__).resolve().parents[2]
+    proc = subprocess.Popen([sys.executable, str(script), str(out)], cwd=root,
+                            env={**os.environ, "PYTHONPATH": str(root)},
+                            stdout=subprocess.PIPE, text=True)
+    try:
+        ffmpeg = int(proc.stdout.readline())
+        assert list(out.parent.glob(".v.mp4.*.tmp"))  # being written
+        proc.send_signal(signal.SIGTERM)
+        rest = proc.communicate(timeout=30)[0]
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 143
+    assert rest.split() == ["children"]  # ffmpeg ended and reaped before the writer exited
+    assert list(out.parent.iterdir()) == []
+    with pytest.raises(ProcessLookupError):
+        os.kill(ffmpeg, 0)
 
 
 def test_reader_is_read_once(video):
