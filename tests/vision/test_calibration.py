@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import logging
+import shutil
 from dataclasses import replace
 from pathlib import Path
 
@@ -248,6 +249,52 @@ def test_no_board_found_says_what_to_check(board_file, tmp_path):
         assert "dictionary (DICT_5X5_100)" in str(e.value)
 
 
+def test_unreadable_images_are_named(tmp_path):
+    """Zero-byte images said "no board found (0 frames examined)"."""
+    board = load_board(BOARDS / "charuco_7x5.yaml")
+    for i in range(5):
+        (tmp_path / f"view_{i:02d}.png").write_bytes(b"")
+    (tmp_path / "view_02.png").write_text("not a PNG")
+    with pytest.raises(VisionError) as e:
+        calibrate_intrinsics(tmp_path, board)
+    assert str(e.value) == (
+        f"{tmp_path}: no image could be read: view_00.png (an empty file), view_01.png (an "
+        "empty file), view_02.png (not an image OpenCV decodes) and 2 more; give image files a "
+        "viewer opens (PNG, JPEG, ...)")
+
+
+def test_a_stray_image_of_another_size_is_skipped(views_dir, tmp_path):
+    """One photo of another size among the board views was a hard error; the majority size is
+    calibrated and the others listed as skipped (and unreadable ones too)."""
+    board = load_board(BOARDS / "charuco_7x5.yaml")
+    folder = tmp_path / "views"
+    shutil.copytree(views_dir("charuco_7x5.yaml"), folder)
+    alone = calibrate_intrinsics(folder, board)
+    first = sorted(folder.iterdir())[0]
+    stray = cv2.resize(cv2.imread(str(first)), (640, 480))
+    cv2.imwrite(str(folder / "phone.png"), stray)
+    (folder / "empty.png").write_bytes(b"")
+    r = calibrate_intrinsics(folder, board)
+    assert r.skipped == {"empty.png": "not readable: an empty file",
+                         "phone.png": f"640x480, not the {W}x{H} of the others"}
+    assert r.camera.size == (W, H) and np.allclose(r.camera.K, alone.camera.K)
+    s = r.summary()
+    assert s["views_rejected"] == len(alone.rejected_rms_px) + 2
+    assert s["views_skipped"] == r.skipped
+    assert s["notes"][:2] == [
+        f"skipped 1 image of another size than the {W}x{H} of the other {N_VIEWS}: phone.png",
+        "skipped 1 unreadable image: empty.png"]
+    # as many of one size as of another: no majority to calibrate
+    two = tmp_path / "two"
+    two.mkdir()
+    for i, src in enumerate(sorted(folder.glob("view_*.png"))[:2]):
+        shutil.copy(src, two / f"a{i}.png")
+        cv2.imwrite(str(two / f"b{i}.png"), stray)
+    with pytest.raises(VisionError, match=rf"as many images are {W}x{H} as 640x480 \(2 each\); "
+                                          "calibrate one camera resolution at a time"):
+        calibrate_intrinsics(two, board)
+
+
 def test_unknown_dictionary_names_file_and_line(tmp_path):
     path, line = _edited_board(tmp_path, "charuco_7x5.yaml", "dictionary: DICT_5X5_100",
                                "dictionary: DICT_5X5_99")
@@ -487,7 +534,9 @@ def test_cli_intrinsics_json(views_dir, tmp_path):
         str(BOARDS / "charuco_7x5.yaml"), "--out", str(out), "--medium", "air", "--json"])
     assert res.exit_code == 0, res.output
     data = json.loads(res.output)
-    assert set(data) == {"rms_px", "views_used", "views_rejected", "fx", "fy", "cx", "cy", "dist"}
+    assert set(data) == {"rms_px", "views_used", "views_rejected", "views_skipped", "fx", "fy",
+                         "cx", "cy", "dist", "notes"}
+    assert data["views_skipped"] == {}
     cam = load_camera(out)
     assert cam.medium == "air" and cam.size == (W, H)
     assert data["fx"] == pytest.approx(cam.K[0, 0]) and len(data["dist"]) == 5

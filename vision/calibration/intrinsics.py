@@ -27,8 +27,9 @@ log = logging.getLogger(__name__)
 @dataclass(frozen=True)
 class IntrinsicsResult:
     """The calibrated camera (pose zero), its overall RMS (px), the RMS of each used view and
-    of each rejected view (px, by frame label), and how much of the image the corners cover
-    (fraction of the image area inside the convex hull of all used corners)."""
+    of each rejected view (px, by frame label), the images skipped before calibration (label ->
+    why: another image size than most, or unreadable), and how much of the image the corners
+    cover (fraction of the image area inside the convex hull of all used corners)."""
 
     camera: Camera
     rms_px: float
@@ -38,14 +39,18 @@ class IntrinsicsResult:
     frames_with_board: int
     coverage: float
     notes: list[str] = field(default_factory=list)
+    skipped: dict[str, str] = field(default_factory=dict)
 
     def summary(self) -> dict:
-        """The CLI's JSON: rms_px, views_used, views_rejected, fx, fy, cx, cy, dist."""
+        """The CLI's JSON: ``rms_px``, ``views_used``, ``views_rejected`` (views not used: their
+        error too large, or skipped), ``views_skipped`` (label -> why), ``fx``, ``fy``, ``cx``,
+        ``cy``, ``dist``, ``notes`` (warnings, in words)."""
         K = self.camera.K
         return {"rms_px": self.rms_px, "views_used": len(self.per_view_rms_px),
-                "views_rejected": len(self.rejected_rms_px), "fx": float(K[0, 0]),
+                "views_rejected": len(self.rejected_rms_px) + len(self.skipped),
+                "views_skipped": dict(self.skipped), "fx": float(K[0, 0]),
                 "fy": float(K[1, 1]), "cx": float(K[0, 2]), "cy": float(K[1, 2]),
-                "dist": [float(d) for d in self.camera.dist]}
+                "dist": [float(d) for d in self.camera.dist], "notes": list(self.notes)}
 
 
 def _descriptor(d: Detection, size: tuple[int, int]) -> np.ndarray:
@@ -144,6 +149,35 @@ def _coverage(views: list[Detection], size: tuple[int, int]) -> float:
     return float(cv2.contourArea(cv2.convexHull(pts)) / (size[0] * size[1]))
 
 
+def _majority_size(source: Path, examined: dict[tuple[int, int], list[str]],
+                   skipped: dict[str, str]) -> tuple[tuple[int, int], list[str]]:
+    """The image size most of the frames have, and notes on the others (put in ``skipped``);
+    an error when two sizes are equally common."""
+    ranked = sorted(examined.items(), key=lambda kv: -len(kv[1]))
+    (size, labels), others = ranked[0], ranked[1:]
+    notes = []
+    if others and len(others[0][1]) == len(labels):
+        (w1, h1), (w2, h2) = size, others[0][0]
+        raise VisionError(f"{source}: as many images are {w1}x{h1} as {w2}x{h2} ({len(labels)} "
+                          "each); calibrate one camera resolution at a time (put the others "
+                          "in another folder)")
+    for (w, h), odd in others:
+        for label in odd:
+            skipped[label] = f"{w}x{h}, not the {size[0]}x{size[1]} of the others"
+    stray = [lbl for (_, odd) in others for lbl in odd]
+    if stray:
+        msg = (f"skipped {len(stray)} image{'s' if len(stray) > 1 else ''} of another size "
+               f"than the {size[0]}x{size[1]} of the other {len(labels)}: {', '.join(stray)}")
+        log.warning(msg)
+        notes.append(msg)
+    unreadable = [lbl for lbl, why in skipped.items() if why.startswith("not readable")]
+    if unreadable:
+        msg = (f"skipped {len(unreadable)} unreadable image"
+               f"{'s' if len(unreadable) > 1 else ''}: {', '.join(unreadable)}")
+        notes.append(msg)
+    return size, notes
+
+
 def calibrate_intrinsics(source: Path, board: Board, *, fisheye: bool = False,
                          name: str | None = None, medium: Medium | None = None
                          ) -> IntrinsicsResult:
@@ -152,23 +186,22 @@ def calibrate_intrinsics(source: Path, board: Board, *, fisheye: bool = False,
     ``name`` defaults to the source's stem; ``medium`` to the Camera's default."""
     source = Path(source)
     s = board.config.calibration
-    labels: list[str] = []
-    found: list[Detection] = []
-    size: tuple[int, int] | None = None
-    examined = 0
-    for label, image in iter_frames(source, s.candidate_frames):
+    skipped: dict[str, str] = {}
+    by_size: dict[tuple[int, int], list[str]] = {}  # image size -> labels examined
+    found_by_size: dict[tuple[int, int], list[tuple[str, Detection]]] = {}
+    for label, image in iter_frames(source, s.candidate_frames, skipped):
         h, w = image.shape[:2]
-        if size is None:
-            size = (w, h)
-        elif size != (w, h):
-            raise VisionError(f"{source}: {label} is {w}x{h} but earlier frames are "
-                              f"{size[0]}x{size[1]}; calibrate one camera resolution at a time")
-        examined += 1
+        by_size.setdefault((w, h), []).append(label)
         d = board.detect(image)
         if d is not None:
-            labels.append(label)
-            found.append(d)
-    if not found or size is None:
+            found_by_size.setdefault((w, h), []).append((label, d))
+    if not by_size:
+        raise VisionError(f"{source}: no frame could be read")
+    size, notes = _majority_size(source, by_size, skipped)
+    labels = [lbl for lbl, _ in found_by_size.get(size, [])]
+    found = [d for _, d in found_by_size.get(size, [])]
+    examined = len(by_size[size])
+    if not found:
         raise VisionError(board.not_found_message(f"{source} ({examined} frames examined)"))
     log.info("board found in %d of %d frames", len(found), examined)
     keep = select_views(found, size, s.max_views)
@@ -177,7 +210,6 @@ def calibrate_intrinsics(source: Path, board: Board, *, fisheye: bool = False,
     rms, K, dist, per_view, rejected = calibrate_views(labels, views, size, board, fisheye)
     used = [views[labels.index(lbl)] for lbl in per_view]
     coverage = _coverage(used, size)
-    notes = []
     if coverage < s.coverage_warning:
         msg = (f"the board's corners cover {coverage:.0%} of the image (under "
                f"{s.coverage_warning:.0%}): distortion near the edges is extrapolated; film "
@@ -189,4 +221,5 @@ def calibrate_intrinsics(source: Path, board: Board, *, fisheye: bool = False,
                  **kwargs)
     return IntrinsicsResult(camera=cam, rms_px=rms, per_view_rms_px=per_view,
                             rejected_rms_px=rejected, frames_examined=examined,
-                            frames_with_board=len(found), coverage=coverage, notes=notes)
+                            frames_with_board=len(found), coverage=coverage, notes=notes,
+                            skipped=skipped)
