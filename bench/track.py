@@ -25,7 +25,6 @@ import os
 import platform
 import tempfile
 import time
-from dataclasses import dataclass
 from pathlib import Path
 
 import cv2
@@ -35,6 +34,7 @@ from steal import StealMeter
 
 from common.files import atomic_write_text
 from vision.keypoints import SKELETON
+from vision.person import PersonPose
 from vision.pose import load_model
 from vision.pose.synthetic import brightness_heatmap_model
 from vision.tracking import TrackingConfig, build_track
@@ -107,14 +107,6 @@ def time_pose(path: Path, folder: Path) -> dict[str, float]:
             "infer_tiny_model": float(np.median(infer))}
 
 
-@dataclass
-class _Pose:
-    keypoints: np.ndarray
-    scores: np.ndarray
-    box: tuple[float, float, float, float]
-    score: float
-
-
 def time_tracking(frames: int, repeats: int) -> float:
     """Milliseconds per frame of build_track on two noisy people, with gaps and a swap (best of
     ``repeats``)."""
@@ -130,7 +122,7 @@ def time_tracking(frames: int, repeats: int) -> float:
             kp = body + offset + rng.normal(0, 2.0, (K, 2))
             sc = rng.uniform(0.2, 1.0, K)
             lo, hi = kp.min(0), kp.max(0)
-            people.append(_Pose(kp, sc, (*lo, *hi), score))
+            people.append(PersonPose(kp, sc, (*lo, *hi), score))
         if i % 50 == 7:
             people = people[1:]  # the swimmer is missed now and then
         results.append(people)

@@ -1,7 +1,8 @@
-"""One swimmer's 2D joint track (Track2D, DESIGN.md) from per-frame pose detections.
+"""One swimmer's 2D joint track (:class:`vision.track2d.Track2D`) from per-frame pose
+detections.
 
-:class:`SwimmerTracker` takes each frame's people (objects with ``keypoints [K,2]`` px,
-``scores [K]`` 0..1, ``box`` (x0, y0, x1, y1) px and ``score``: ``vision.pose.PersonPose``) as the
+:class:`SwimmerTracker` takes each frame's people (:class:`vision.person.PersonPose`:
+``keypoints [K,2]`` px, ``scores [K]`` 0..1, ``box`` (x0, y0, x1, y1) px and ``score``) as the
 video is read, and :meth:`SwimmerTracker.finish` turns them into a :class:`Track2D`.
 :func:`build_track` does both for a whole list. The steps, with their parameters in
 ``sample_configs/tracking.yaml`` (:class:`TrackingConfig`):
@@ -32,28 +33,25 @@ Scores are the model's, for every point it saw.
 from __future__ import annotations
 
 import itertools
-import json
 import logging
 import math
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Annotated, Literal, Protocol
+from typing import Annotated, Literal
 
 import numpy as np
 from pydantic import Field
 
 from common import configio
 from common.configio import Strict
-from common.files import atomic_write_text, read_text
 from common.paths import sample_configs_dir
 from vision.errors import VisionError
+from vision.person import PersonPose
 from vision.smoothing import butterworth
+from vision.track2d import Track2D
 
 log = logging.getLogger(__name__)
-
-FORMAT = "strokelab.track2d"
-VERSION = 1
 
 Fraction = Annotated[float, Field(ge=0, le=1)]
 
@@ -102,132 +100,8 @@ class TrackingConfig(Strict):
 
 
 # --------------------------------------------------------------------------------------------
-# Track2D
-# --------------------------------------------------------------------------------------------
-
-
-@dataclass
-class Track2D:
-    """One swimmer's keypoints through a video (DESIGN.md data contract).
-
-    ``t`` [T] s; ``keypoints`` [T,K,2] px in the video's frames (x right, y down), NaN where
-    not seen; ``scores`` [T,K] 0..1, 0 where not seen; ``names`` the K keypoint names;
-    ``source`` the video path, ``model`` the pose model's name, ``camera`` the camera's name or
-    None; ``interpolated`` [T,K] True where a gap was filled.
-    """
-
-    t: np.ndarray
-    keypoints: np.ndarray
-    scores: np.ndarray
-    names: tuple[str, ...]
-    source: str = ""
-    model: str = ""
-    camera: str | None = None
-    interpolated: np.ndarray | None = None
-
-    def __post_init__(self) -> None:
-        self.t = np.asarray(self.t, dtype=float).reshape(-1)
-        self.names = tuple(str(n) for n in self.names)
-        T, K = len(self.t), len(self.names)
-        self.keypoints = np.asarray(self.keypoints, dtype=float)
-        self.scores = np.asarray(self.scores, dtype=float)
-        if self.keypoints.shape != (T, K, 2):
-            raise VisionError(f"Track2D: keypoints are {self.keypoints.shape}; with {T} times "
-                              f"and {K} names they must be ({T}, {K}, 2)")
-        if self.scores.shape != (T, K):
-            raise VisionError(f"Track2D: scores are {self.scores.shape}; they must be ({T}, {K})")
-        if self.interpolated is None:
-            self.interpolated = np.zeros((T, K), dtype=bool)
-        self.interpolated = np.asarray(self.interpolated, dtype=bool)
-        if self.interpolated.shape != (T, K):
-            raise VisionError(f"Track2D: interpolated is {self.interpolated.shape}; it must be "
-                              f"({T}, {K})")
-        if T > 1 and not np.all(np.diff(self.t) > 0):
-            raise VisionError("Track2D: the times t must increase")
-
-    def __len__(self) -> int:
-        return len(self.t)
-
-    def index(self, name: str) -> int:
-        try:
-            return self.names.index(name)
-        except ValueError:
-            raise VisionError(f"Track2D has no keypoint {name!r}; it has "
-                              f"{', '.join(self.names)}") from None
-
-    def to_dict(self) -> dict:
-        """The JSON layout: a format mark, then the fields; NaN as null."""
-
-        def nan_null(a: np.ndarray) -> list:
-            return np.where(np.isfinite(a), a, None).tolist()
-
-        return {"format": FORMAT, "version": VERSION, "names": list(self.names),
-                "source": self.source, "model": self.model, "camera": self.camera,
-                "t": self.t.tolist(), "keypoints": nan_null(np.round(self.keypoints, 4)),
-                "scores": np.round(self.scores, 5).tolist(),
-                "interpolated": self.interpolated.astype(int).tolist()}
-
-    def save(self, path: Path) -> Path:
-        """Write the track as JSON, atomically."""
-        path = Path(path)
-        try:
-            return atomic_write_text(path, json.dumps(self.to_dict(), separators=(",", ":")))
-        except OSError as e:
-            raise VisionError(f"cannot write {path}: {e.strerror or e}") from None
-
-    @classmethod
-    def from_dict(cls, d: dict, where: str = "Track2D") -> Track2D:
-        if not isinstance(d, dict) or d.get("format") != FORMAT:
-            raise VisionError(f"{where}: not a strokelab track file (no \"format\": "
-                              f"\"{FORMAT}\"); write one with `strokelab track`")
-        if d.get("version") != VERSION:
-            raise VisionError(f"{where}: track format version {d.get('version')!r}; this "
-                              f"strokelab reads version {VERSION}")
-        missing = [k for k in ("names", "t", "keypoints", "scores") if k not in d]
-        if missing:
-            raise VisionError(f"{where}: the track has no {', '.join(missing)}")
-        try:
-            t = np.asarray(d["t"], dtype=float)
-            kp = np.asarray(d["keypoints"], dtype=float)  # null -> nan
-            sc = np.asarray(d["scores"], dtype=float)
-            interp = d.get("interpolated")
-            if len(t) == 0:
-                kp = kp.reshape(0, len(d["names"]), 2)
-                sc = sc.reshape(0, len(d["names"]))
-                interp = None
-        except (TypeError, ValueError) as e:
-            raise VisionError(f"{where}: the track's arrays are malformed ({e})") from None
-        try:
-            return cls(t, kp, sc, tuple(d["names"]), str(d.get("source", "")),
-                       str(d.get("model", "")), d.get("camera"), interp)
-        except VisionError as e:
-            raise VisionError(f"{where}: {str(e).removeprefix('Track2D: ')}") from None
-
-    @classmethod
-    def load(cls, path: Path) -> Track2D:
-        """Read a track JSON written by :meth:`save`."""
-        path = Path(path)
-        text = read_text(path, "track file", VisionError)
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as e:
-            raise VisionError(f"{path}:{e.lineno}: not JSON ({e.msg}); a track file is the "
-                              f"JSON that `strokelab track` writes") from None
-        return cls.from_dict(data, str(path))
-
-
-# --------------------------------------------------------------------------------------------
 # Tracking
 # --------------------------------------------------------------------------------------------
-
-
-class Person(Protocol):
-    """What the tracker reads of a detection (``vision.pose.PersonPose``)."""
-
-    keypoints: np.ndarray  # [K,2] px, NaN where absent
-    scores: np.ndarray  # [K] 0..1
-    box: tuple[float, float, float, float]  # x0, y0, x1, y1 px
-    score: float
 
 
 @dataclass
@@ -299,7 +173,7 @@ class SwimmerTracker:
 
     # -- selection ---------------------------------------------------------------------------
 
-    def _valid(self, p: Person) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _valid(self, p: PersonPose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         K = len(self.names)
         kp = np.asarray(p.keypoints, dtype=float)
         sc = np.asarray(p.scores, dtype=float)
@@ -323,7 +197,7 @@ class SwimmerTracker:
         c0 = np.array([(last.box[0] + last.box[2]) / 2, (last.box[1] + last.box[3]) / 2])
         return float(np.linalg.norm(c - c0))
 
-    def _select(self, people: Sequence[Person], frame: int):
+    def _select(self, people: Sequence[PersonPose], frame: int):
         cands = []
         for p in people:
             if float(p.score) < self.config.min_person_score:
@@ -365,7 +239,7 @@ class SwimmerTracker:
 
     # -- per frame ---------------------------------------------------------------------------
 
-    def add(self, t_s: float, people: Sequence[Person]) -> Person | None:
+    def add(self, t_s: float, people: Sequence[PersonPose]) -> PersonPose | None:
         """Take one frame's detections (time ``t_s`` s); return the person chosen as the
         swimmer, or None."""
         frame = len(self._t)
@@ -496,7 +370,7 @@ def fill_gaps(t: np.ndarray, xy: np.ndarray, score: np.ndarray, seen: np.ndarray
     return filled, left
 
 
-def build_track(frames_results: Sequence[Sequence[Person]], t: Sequence[float] | np.ndarray,
+def build_track(frames_results: Sequence[Sequence[PersonPose]], t: Sequence[float] | np.ndarray,
                 *, names: Sequence[str] | None = None, config: TrackingConfig | None = None,
                 source: str = "", model: str = "", camera: str | None = None,
                 image_size: tuple[int, int] | None = None) -> tuple[Track2D, TrackReport]:

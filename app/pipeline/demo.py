@@ -80,7 +80,7 @@ def run_demo(out_dir: Path, distance_m: float = 15.0, size: tuple[int, int] = (1
     from app.pipeline.track import run_track
     from sim.swim import SwimConfig, simulate
     from vision.pose.marker_model import write_marker_model
-    from vision.tracking import Track2D
+    from vision.track2d import Track2D
 
     start = time.perf_counter()
     out_dir = Path(out_dir)

@@ -82,7 +82,7 @@ def run_render(trajectory: Path, camera_path: Path, out: Path, *, camera_name: s
     from vision.markers import load_palette
     from vision.pool import load_pool
     from vision.render import Renderer, load_render_config
-    from vision.tracking import Track2D
+    from vision.track2d import Track2D
     from vision.video import Mp4Writer
 
     start = time.perf_counter()

@@ -16,7 +16,7 @@ from common.paths import sample_configs_dir
 from tests.app.cli_runner import command_runner
 from vision.camera import load_camera
 from vision.keypoints import SKELETON
-from vision.tracking import Track2D
+from vision.track2d import Track2D
 from vision.video import probe_mp4
 
 SIDE = sample_configs_dir() / "cameras" / "side_window.toml"

@@ -15,7 +15,7 @@ import pytest
 from app.pipeline.track import SUMMARY_KEYS
 from tests.app.cli_runner import command_runner
 from vision.pose.synthetic import brightness_heatmap_model
-from vision.tracking import Track2D
+from vision.track2d import Track2D
 from vision.video import write_video
 
 W, H, FPS, N = 160, 120, 25.0, 16

@@ -11,7 +11,7 @@ import pytest
 
 from app.pipeline.demo import SUMMARY_KEYS, run_demo, track_errors
 from vision.keypoints import SKELETON
-from vision.tracking import Track2D
+from vision.track2d import Track2D
 
 
 @pytest.mark.slow

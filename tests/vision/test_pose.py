@@ -24,7 +24,8 @@ from onnx import TensorProto, helper, numpy_helper
 from common.errors import ConfigError
 from vision.errors import VisionError
 from vision.keypoints import SKELETON, layouts_dir, load_layout
-from vision.pose import PersonPose, load_model
+from vision.person import PersonPose
+from vision.pose import load_model
 from vision.pose.synthetic import brightness_heatmap_model
 
 COCO = load_layout("coco17")

@@ -4,7 +4,6 @@ zero-lag smoothing, and the Track2D JSON file."""
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
 
 import numpy as np
 import pytest
@@ -12,8 +11,10 @@ import pytest
 from common.errors import ConfigError
 from vision.errors import VisionError
 from vision.keypoints import SKELETON
+from vision.person import PersonPose
 from vision.smoothing import butterworth
-from vision.tracking import SwimmerTracker, Track2D, TrackingConfig, build_track, side_pairs
+from vision.track2d import Track2D
+from vision.tracking import SwimmerTracker, TrackingConfig, build_track, side_pairs
 
 FPS = 30.0
 K = len(SKELETON)
@@ -24,16 +25,6 @@ BODY_X = np.array([0, 15, 30, 30, 60, 60, 90, 90, 100, 100, 70, 70, 110, 110, 15
 BODY_Y = np.array([0, 0] + [-20, 20] * 8, float)
 
 
-@dataclass
-class Pose:
-    """A detection as vision.pose.PersonPose gives it."""
-
-    keypoints: np.ndarray
-    scores: np.ndarray
-    box: tuple[float, float, float, float]
-    score: float
-
-
 def truth(T: int, v=(120.0, 0.0), start=(300.0, 400.0), accel=(0.0, 0.0)) -> np.ndarray:
     """[T,K,2] px of the swimmer moving at v px/s (plus accel px/s^2)."""
     t = np.arange(T)[:, None] / FPS
@@ -42,9 +33,9 @@ def truth(T: int, v=(120.0, 0.0), start=(300.0, 400.0), accel=(0.0, 0.0)) -> np.
     return np.stack([x, y], axis=-1)
 
 
-def pose(kp: np.ndarray, score=0.9, kp_score=0.8) -> Pose:
+def pose(kp: np.ndarray, score=0.9, kp_score=0.8) -> PersonPose:
     lo, hi = np.nanmin(kp, 0), np.nanmax(kp, 0)
-    return Pose(kp.copy(), np.full(K, kp_score), (*lo, *hi), score)
+    return PersonPose(kp.copy(), np.full(K, kp_score), (*lo, *hi), score)
 
 
 def config(**changes) -> TrackingConfig:
@@ -251,7 +242,7 @@ def test_track2d_load_errors(tmp_path):
     with pytest.raises(VisionError, match="no such track file"):
         Track2D.load(tmp_path / "none.json")
     with pytest.raises(VisionError, match="a pose has keypoints"):
-        build_track([[Pose(np.zeros((17, 2)), np.ones(17), (0, 0, 1, 1), 1.0)]], [0.0],
+        build_track([[PersonPose(np.zeros((17, 2)), np.ones(17), (0, 0, 1, 1), 1.0)]], [0.0],
                     names=SKELETON)
 
 

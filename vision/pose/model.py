@@ -12,7 +12,6 @@ from __future__ import annotations
 import logging
 import math
 import time
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -20,25 +19,13 @@ import onnxruntime as ort
 
 from vision.errors import VisionError
 from vision.keypoints import Layout, layout_for_count, load_layout
+from vision.person import PersonPose
 from vision.pose.adapters import ADAPTERS, Adapter, Mismatch
 from vision.pose.adapters.base import ONNX_DTYPES, CardConflict
 from vision.pose.card import ModelCard, TensorInfo, card_beside, load_card
 from vision.pose.crop import Box, Warpable
 
 log = logging.getLogger(__name__)
-
-
-@dataclass(frozen=True)
-class PersonPose:
-    """One person: ``keypoints [18,2]`` px in the ORIGINAL image (NaN where the layout has no
-    such point), ``scores [18]`` 0..1 (0 where absent), ``box`` (x0, y0, x1, y1) px (the
-    detection for YOLO-pose, the region the model looked at for top-down models), ``score``
-    0..1 (detection score, BlazePose's person flag, or the mean keypoint score)."""
-
-    keypoints: np.ndarray
-    scores: np.ndarray
-    box: tuple[float, float, float, float]
-    score: float
 
 
 def _tensor_info(args) -> list[TensorInfo]:

@@ -1,6 +1,6 @@
 """The pose-model adapters, one per output format, in the order they are tried."""
 
-from vision.pose.adapters.base import Adapter, Mismatch, RawPose
+from vision.pose.adapters.base import Adapter, Mismatch
 from vision.pose.adapters.blazepose import BlazePoseAdapter
 from vision.pose.adapters.heatmap import HeatmapAdapter
 from vision.pose.adapters.movenet import MoveNetAdapter
@@ -12,4 +12,4 @@ ADAPTERS: dict[str, type[Adapter]] = {
                           BlazePoseAdapter)
 }
 
-__all__ = ["ADAPTERS", "Adapter", "Mismatch", "RawPose"]
+__all__ = ["ADAPTERS", "Adapter", "Mismatch"]

@@ -5,13 +5,12 @@ An adapter is preprocess -> (onnxruntime) -> decode:
 
 - ``preprocess(image_bgr [H,W,3] uint8, box) -> (feeds {name: tensor}, A [2,3])``, ``A`` the
   affine from original px to input px (:mod:`vision.pose.crop`);
-- ``decode(outputs [list of arrays, in output_names order], A) -> list[RawPose]``, keypoints in
-  ORIGINAL px in the model's own layout order.
+- ``decode(outputs [list of arrays, in output_names order], A) -> list[PersonPose]``, keypoints in
+  ORIGINAL px in the model's own layout order (:class:`vision.person.PersonPose`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from functools import cache, cached_property
 from typing import ClassVar, Literal
 
@@ -21,6 +20,7 @@ import numpy as np
 from common import configio
 from common.configio import Strict
 from common.paths import sample_configs_dir
+from vision.person import PersonPose
 from vision.pose.card import DecodeSpec, InputSpec, ModelCard, TensorInfo
 from vision.pose.crop import Box, Warpable, box_to_input, frame_box, image_size, warp
 
@@ -37,17 +37,6 @@ class Mismatch(Exception):
 class CardConflict(Exception):
     """The model card contradicts the model itself (not a question of format); the message
     (``says ...``, to follow "the model card") says what each says and how to fix the card."""
-
-
-@dataclass(frozen=True)
-class RawPose:
-    """One person in the model's layout: ``keypoints [K,2]`` original px, ``scores [K]`` 0..1,
-    ``box`` (x0, y0, x1, y1) original px, ``score`` 0..1."""
-
-    keypoints: np.ndarray
-    scores: np.ndarray
-    box: tuple[float, float, float, float]
-    score: float
 
 
 def one_image_input(inputs: list[TensorInfo]) -> bool:
@@ -168,7 +157,7 @@ class Adapter:
         """Pick ``output_names`` and ``num_keypoints`` from the outputs; raise Mismatch."""
         raise NotImplementedError
 
-    def decode(self, outputs: list[np.ndarray], A: np.ndarray) -> list[RawPose]:
+    def decode(self, outputs: list[np.ndarray], A: np.ndarray) -> list[PersonPose]:
         raise NotImplementedError
 
     def preprocess(self, image: np.ndarray | Warpable, box: Box | None

@@ -14,7 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from vision.pose.adapters.base import Adapter, Mismatch, RawPose, one_image_input, sigmoid
+from vision.person import PersonPose
+from vision.pose.adapters.base import Adapter, Mismatch, one_image_input, sigmoid
 from vision.pose.card import TensorInfo
 from vision.pose.crop import box_to_original, frame_box, to_original
 
@@ -49,8 +50,8 @@ class BlazePoseAdapter(Adapter):
         self.output_names = [lm.name] + ([flag.name] if flag is not None else [])
         self.num_keypoints = lm.dim(1) // 5
 
-    def decode(self, outputs: list[np.ndarray], A: np.ndarray) -> list[RawPose]:
-        """``[1,5P]`` landmarks and ``[1,1]`` flag -> one RawPose, or none when no person."""
+    def decode(self, outputs: list[np.ndarray], A: np.ndarray) -> list[PersonPose]:
+        """``[1,5P]`` landmarks and ``[1,1]`` flag -> one PersonPose, or none when no person."""
         lm = np.asarray(outputs[0], dtype=float).reshape(-1, 5)
         score = 1.0
         if len(outputs) > 1:
@@ -60,4 +61,4 @@ class BlazePoseAdapter(Adapter):
                 return []
         scores = sigmoid(lm[:, 3])
         box = tuple(box_to_original(np.array(frame_box(*self.input.size)), A).tolist())
-        return [RawPose(to_original(lm[:, :2], A), scores, box, score)]
+        return [PersonPose(to_original(lm[:, :2], A), scores, box, score)]

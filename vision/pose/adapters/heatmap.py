@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from vision.pose.adapters.base import Adapter, Mismatch, RawPose, one_image_input
+from vision.person import PersonPose
+from vision.pose.adapters.base import Adapter, Mismatch, one_image_input
 from vision.pose.adapters.peaks import peaks_2d
 from vision.pose.card import TensorInfo
 from vision.pose.crop import box_to_original, frame_box, to_original
@@ -51,8 +52,8 @@ class HeatmapAdapter(Adapter):
         self.output_names = [t.name]
         self.num_keypoints = t.dim(1)
 
-    def decode(self, outputs: list[np.ndarray], A: np.ndarray) -> list[RawPose]:
-        """``outputs[0] [N,K,h,w]`` (first of the batch used) -> one RawPose."""
+    def decode(self, outputs: list[np.ndarray], A: np.ndarray) -> list[PersonPose]:
+        """``outputs[0] [N,K,h,w]`` (first of the batch used) -> one PersonPose."""
         hm = np.asarray(outputs[0], dtype=float)[0]
         _, h, w = hm.shape
         xy, val = peaks_2d(hm, self.decode_spec.refine)
@@ -61,4 +62,4 @@ class HeatmapAdapter(Adapter):
         kps = to_original(xy_in, A)
         scores = np.clip(val, 0.0, 1.0)
         box = tuple(box_to_original(np.array(frame_box(W, H)), A).tolist())
-        return [RawPose(kps, scores, box, float(scores.mean()))]
+        return [PersonPose(kps, scores, box, float(scores.mean()))]

@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from vision.pose.adapters.base import Adapter, Mismatch, RawPose
+from vision.person import PersonPose
+from vision.pose.adapters.base import Adapter, Mismatch
 from vision.pose.card import TensorInfo
 from vision.pose.crop import box_to_original, frame_box, to_original
 
@@ -42,11 +43,11 @@ class MoveNetAdapter(Adapter):
         self.output_names = [t.name]
         self.num_keypoints = t.dim(2)
 
-    def decode(self, outputs: list[np.ndarray], A: np.ndarray) -> list[RawPose]:
-        """``[1,1,K,3]`` (y, x, score) normalised -> one RawPose."""
+    def decode(self, outputs: list[np.ndarray], A: np.ndarray) -> list[PersonPose]:
+        """``[1,1,K,3]`` (y, x, score) normalised -> one PersonPose."""
         o = np.asarray(outputs[0], dtype=float)[0, 0]
         W, H = self.input.size
         xy_in = np.stack([o[:, 1] * W - 0.5, o[:, 0] * H - 0.5], axis=1)
         scores = np.clip(o[:, 2], 0.0, 1.0)
         box = tuple(box_to_original(np.array(frame_box(W, H)), A).tolist())
-        return [RawPose(to_original(xy_in, A), scores, box, float(scores.mean()))]
+        return [PersonPose(to_original(xy_in, A), scores, box, float(scores.mean()))]

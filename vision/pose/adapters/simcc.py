@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from vision.pose.adapters.base import Adapter, Mismatch, RawPose, one_image_input
+from vision.person import PersonPose
+from vision.pose.adapters.base import Adapter, Mismatch, one_image_input
 from vision.pose.adapters.peaks import peaks_1d
 from vision.pose.card import TensorInfo
 from vision.pose.crop import box_to_original, frame_box, to_original
@@ -64,12 +65,12 @@ class SimccAdapter(Adapter):
         self.output_names = [tx.name, ty.name]
         self.num_keypoints = tx.dim(1)
 
-    def decode(self, outputs: list[np.ndarray], A: np.ndarray) -> list[RawPose]:
-        """``simcc_x [N,K,Lx]``, ``simcc_y [N,K,Ly]`` (first of the batch) -> one RawPose."""
+    def decode(self, outputs: list[np.ndarray], A: np.ndarray) -> list[PersonPose]:
+        """``simcc_x [N,K,Lx]``, ``simcc_y [N,K,Ly]`` (first of the batch) -> one PersonPose."""
         mode = self.decode_spec.refine
         x, vx = peaks_1d(np.asarray(outputs[0])[0], mode)
         y, vy = peaks_1d(np.asarray(outputs[1])[0], mode)
         kps = to_original(np.stack([x, y], axis=1) / self.split_ratio, A)
         scores = np.clip(np.minimum(vx, vy), 0.0, 1.0)
         box = tuple(box_to_original(np.array(frame_box(*self.input.size)), A).tolist())
-        return [RawPose(kps, scores, box, float(scores.mean()))]
+        return [PersonPose(kps, scores, box, float(scores.mean()))]

@@ -15,7 +15,8 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from vision.pose.adapters.base import Adapter, Mismatch, RawPose, one_image_input
+from vision.person import PersonPose
+from vision.pose.adapters.base import Adapter, Mismatch, one_image_input
 from vision.pose.card import TensorInfo
 from vision.pose.crop import box_to_original, to_original
 
@@ -53,7 +54,7 @@ class YoloPoseAdapter(Adapter):
         self.output_names = [t.name]
         self.num_keypoints = (t.dim(self.channels_axis) - 5) // 3
 
-    def decode(self, outputs: list[np.ndarray], A: np.ndarray) -> list[RawPose]:
+    def decode(self, outputs: list[np.ndarray], A: np.ndarray) -> list[PersonPose]:
         """``output0 [1,5+3K,A]`` -> the persons kept, best first."""
         p = np.asarray(outputs[0], dtype=float)[0]
         if self.channels_axis == 1:
@@ -73,6 +74,6 @@ class YoloPoseAdapter(Adapter):
             k = p[i, 5:].reshape(-1, 3)
             box_in = np.array([cx[i] - w[i] / 2, cy[i] - h[i] / 2, cx[i] + w[i] / 2,
                                cy[i] + h[i] / 2])
-            people.append(RawPose(to_original(k[:, :2], A), np.clip(k[:, 2], 0.0, 1.0),
+            people.append(PersonPose(to_original(k[:, :2], A), np.clip(k[:, 2], 0.0, 1.0),
                                   tuple(box_to_original(box_in, A).tolist()), float(p[i, 4])))
         return people
