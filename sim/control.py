@@ -1,14 +1,23 @@
 """The swimmer's controller (thesis 3.4): a time-based key-pose state machine driving the PD
-servos, the balance (rollErr) and steering (yawErr) feedback at the waist, and breathing.
+servos, the balance (rollErr) feedback at the waist, steering, and breathing.
 
 No "hand of god": the pelvis is free; the controller acts only through the joint servos and the
 torso's density.
+
+Steering (docs/swimming.md "Steering"). The swimmer follows the line from its start to the
+target. A heading loop (proportional and integral on the heading error, the heading averaged
+over one stroke cycle) asks for a turn rate; steering *patterns* (joint offsets added to the
+key-pose targets: the waist's sideways bend, the arms swept wider on one side) deliver it. How
+fast, and which way, each pattern turns a given style is not derived but measured before the
+swim (:func:`identify_turn_rates`): the same bend turns the front crawl clockwise and the
+butterfly counter-clockwise, and an edited style may differ again.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -17,7 +26,6 @@ from sim.style import Style
 from sim.world import World
 
 WAIST_ROLL_DOF = "waist_rotation"  # about the trunk's long axis
-WAIST_YAW_DOF = "waist_lateral"  # sideways bending: turns the trunk on the water
 
 
 def wrap_angle(a: float) -> float:
@@ -26,42 +34,97 @@ def wrap_angle(a: float) -> float:
 
 
 @dataclass(frozen=True)
-class FeedbackGains:
+class Feedback:
+    """Balance and steering settings (``sample_configs/swim.yaml``), in radians and seconds."""
+
     roll_gain: float  # rad of waist rotation per rad of roll error
-    yaw_gain: float  # rad of waist lateral bending per rad of heading error
-    line_gain_per_m: float  # how hard the goal heading turns back toward the line
     max_roll_offset_rad: float
-    max_yaw_offset_rad: float
+    heading_gain_per_s: float  # asked turn rate (rad/s) per rad of heading error
+    heading_integral_per_s2: float  # asked turn rate per rad s of accumulated heading error
+    line_gain_per_m: float  # goal heading turned back toward the line by atan(gain * offset)
+    max_line_angle_rad: float  # at most this far off the line's heading
+    # pattern name -> DOF name -> offset (rad) at full command; left and right as written
+    patterns: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
+    min_turn_rate_rad_s: float = 0.0  # patterns that turn slower than this are not used
+    # no steering before this time: a swimmer at rest pivots on its arms, and the turn rates
+    # are measured from then on
+    steer_from_s: float = 0.0
 
 
 class Controller:
-    """Sets the PD targets and the torso density of ``world`` from time, style and state."""
+    """Sets the PD targets and the torso density of ``world`` from time, style and state.
+
+    ``turn_rates`` (from :func:`identify_turn_rates`) enable the steering; without them the
+    swimmer holds no line. ``steer`` fixes the command of one pattern instead (``(name,
+    command)``, name "" for none): open-loop, for the identification.
+    """
 
     def __init__(self, world: World, style: Style, breathing: Breathing,
-                 target_xy_m: tuple[float, float], gains: FeedbackGains,
-                 start_xy_m: tuple[float, float] | None = None):
+                 target_xy_m: tuple[float, float], feedback: Feedback,
+                 start_xy_m: tuple[float, float] | None = None,
+                 turn_rates: TurnRates | None = None,
+                 steer: tuple[str, float] | None = None):
         self.world, self.style, self.breathing = world, style, breathing
         self.target = target_xy_m
         self.start = start_xy_m or tuple(world.data.body(world.body.root.name).xpos[:2])
-        self.gains = gains
+        self.fb = feedback
         self.roll_ref = 0.0 if style.orientation == "prone" else math.pi
         m = world.model
         self._roll_dof = WAIST_ROLL_DOF if WAIST_ROLL_DOF in world.joint_names else None
-        self._yaw_dof = WAIST_YAW_DOF if WAIST_YAW_DOF in world.joint_names else None
-        self._ids = {n: m.joint(n).id for n in (self._roll_dof, self._yaw_dof) if n}
+        self._roll_id = m.joint(self._roll_dof).id if self._roll_dof else None
         self._pelvis = world.body.root.name
         self._lungs = world.body.lungs[0] if world.body.lungs else None
         self.pose_index = -1
         self.cycle_index = 0
         self.roll_error = 0.0
-        self.yaw_error = 0.0
+        self.heading = 0.0  # the pelvis' heading averaged over the last cycle (rad, from +x)
+        self.yaw_error = 0.0  # goal heading minus that
+        self.cross_track_m = 0.0  # the head's distance from the line, > 0 to the left
+        self.steer_command = 0.0  # in [-1, 1]: > 0 asks to turn left (counter-clockwise)
         self.density = breathing.inhaled_kg_m3
         world.scale_gains(style.gain_scale)
-        # each key-pose as a control vector in actuator order; feedback adds to two entries
+        # each key-pose as a control vector in actuator order; feedback adds to some entries
         order = world.actuator_names
         self._pose_ctrl = [np.array([p[n] for n in order]) for p in style.targets]
-        self._act = {n: order.index(n) for n in (self._roll_dof, self._yaw_dof) if n}
+        self._roll_act = order.index(self._roll_dof) if self._roll_dof else None
+        lo, hi = m.actuator_ctrlrange[:, 0].copy(), m.actuator_ctrlrange[:, 1].copy()
+        self._lo, self._hi = lo, hi
+        # steering: one offset vector per usable pattern, signed so that +1 turns left, in the
+        # order of the settings (the first is used first, the next when it is not enough)
+        self._steer_parts: list[tuple[np.ndarray, float]] = []
+        self.turn_rate_rad_s = 0.0  # the turn rate at full command, all patterns together
+        self._fixed = None
+        if steer is not None:
+            name, command = steer
+            self._fixed = (self._pattern_vector(feedback.patterns[name], order) * command
+                           if name else np.zeros(len(order)))
+        elif turn_rates is not None:
+            for name, rate in turn_rates.rates_rad_s.items():
+                if abs(rate) < feedback.min_turn_rate_rad_s or name not in feedback.patterns:
+                    continue
+                vec = (math.copysign(turn_rates.scales[name], rate)
+                       * self._pattern_vector(feedback.patterns[name], order))
+                self._steer_parts.append((vec, abs(rate)))
+                self.turn_rate_rad_s += abs(rate)
+        self._steering = self.turn_rate_rad_s > 0
+        # the heading averaged over one cycle: a ring buffer of unit vectors, one per step
+        # (heading unit vector, the head's cross-track distance)
+        self._ring = np.zeros((max(1, round(style.cycle_duration_s / world.dt_s)), 3))
+        self._ring_sum = np.zeros(3)
+        self._ring_n = 0
+        self._integral = 0.0
+        ux, uy = self.target[0] - self.start[0], self.target[1] - self.start[1]
+        norm = math.hypot(ux, uy) or 1.0
+        self._line = (ux / norm, uy / norm)
+        self._line_heading = math.atan2(uy, ux)
 
+    @staticmethod
+    def _pattern_vector(pattern: Mapping[str, float], order: list[str]) -> np.ndarray:
+        v = np.zeros(len(order))
+        for dof, off in pattern.items():
+            if dof in order:  # a body without that joint steers with the others
+                v[order.index(dof)] = off
+        return v
 
     def update(self) -> None:
         """Call before each step: key-pose from the clock, feedback from the state."""
@@ -70,37 +133,130 @@ class Controller:
         states = t / self.style.pose_duration_s
         self.cycle_index = int(states // self.style.n_poses)
         self.pose_index = int(states) % self.style.n_poses
-        ctrl = d.ctrl
-        ctrl[:] = self._pose_ctrl[self.pose_index]
+        ctrl = self._pose_ctrl[self.pose_index].copy()
         roll, _ = w.roll_pitch_deg()
         self.roll_error = wrap_angle(math.radians(roll) - self.roll_ref)
-        # heading: the pelvis' long axis on the water (the thesis' head - pelvis would include
-        # the waist's own bend, which the steering itself sets, and so hide a drift)
-        R = d.body(self._pelvis).xmat
-        heading = math.atan2(R[5], R[2])  # standing z axis of the pelvis: (R[0,2], R[1,2])
-        # the goal heading follows the line from the start to the target: the line's own
-        # heading, turned back toward it by atan(line_gain * the head's distance from it)
-        head = d.body("head").xpos
-        sx, sy = self.start
-        lx, ly = self.target[0] - sx, self.target[1] - sy
-        cross = ((head[0] - sx) * ly - (head[1] - sy) * lx) / math.hypot(lx, ly)  # > 0: right
-        goal = math.atan2(ly, lx) + math.atan(self.gains.line_gain_per_m * cross)
-        self.yaw_error = wrap_angle(goal - heading)
         if self._roll_dof:
-            cap = self.gains.max_roll_offset_rad
+            cap = self.fb.max_roll_offset_rad
             # the waist's axis in the world tells which way a positive angle turns the trunk
-            sign = math.copysign(1.0, d.xaxis[self._ids[self._roll_dof]][0])
-            off = self.gains.roll_gain * self.roll_error * sign
-            ctrl[self._act[self._roll_dof]] += max(-cap, min(cap, off))
-        if self._yaw_dof:
-            # Measured, not derived: a positive waist_lateral angle turns the pelvis' heading
-            # clockwise seen from above, prone and supine alike (held +10 degrees: front crawl
-            # -1.6 deg/s, backstroke -3.1 deg/s), while the heading vector the thesis used would
-            # swing with the bend itself. So a heading error to the left (positive) asks for a
-            # negative angle, in joint terms, whatever the orientation.
-            cap = self.gains.max_yaw_offset_rad
-            off = -self.gains.yaw_gain * self.yaw_error
-            ctrl[self._act[self._yaw_dof]] += max(-cap, min(cap, off))
+            sign = math.copysign(1.0, d.xaxis[self._roll_id][0])
+            off = self.fb.roll_gain * self.roll_error * sign
+            ctrl[self._roll_act] += max(-cap, min(cap, off))
+        self._measure_heading()
+        if self._fixed is not None:
+            ctrl += self._fixed
+        elif self._steering and t >= self.fb.steer_from_s:
+            remaining = self._steer()
+            for vec, rate in self._steer_parts:
+                u = max(-1.0, min(1.0, remaining / rate))
+                ctrl += u * vec
+                remaining -= u * rate
+        d.ctrl[:] = np.clip(ctrl, self._lo, self._hi)
         if self._lungs:
             self.density = self.breathing.density(t)
             w.water.set_density(self._lungs, self.density)
+
+    def _measure_heading(self) -> None:
+        d = self.world.data
+        # heading: the pelvis' long axis on the water (the thesis' head - pelvis would include
+        # the waist's own bend, which the steering sets), averaged over the last stroke cycle,
+        # which removes the stroke's own yaw (the hips swing with every arm stroke); the ring
+        # buffer's running sum is refreshed from scratch once a cycle (no drift of rounding)
+        R = d.body(self._pelvis).xmat
+        hx, hy = R[2], R[5]  # standing z axis of the pelvis: (R[0,2], R[1,2])
+        n = math.hypot(hx, hy) or 1.0
+        head = d.body("head").xpos
+        rx, ry = head[0] - self.start[0], head[1] - self.start[1]
+        k = self._ring_n % len(self._ring)
+        self._ring_sum -= self._ring[k]
+        self._ring[k] = (hx / n, hy / n, self._line[0] * ry - self._line[1] * rx)
+        self._ring_sum += self._ring[k]
+        self._ring_n += 1
+        if k == len(self._ring) - 1:
+            self._ring_sum = self._ring.sum(axis=0)
+        self.heading = math.atan2(self._ring_sum[1], self._ring_sum[0])
+        # the head sways with every stroke too: its distance from the line, averaged
+        self.cross_track_m = self._ring_sum[2] / min(self._ring_n, len(self._ring))
+
+    def _steer(self) -> float:
+        """The turn rate (rad/s, > 0 counter-clockwise) asked from the heading and the distance
+        from the line, within what the patterns can give."""
+        fb = self.fb
+        approach = math.atan(fb.line_gain_per_m * self.cross_track_m)
+        approach = max(-fb.max_line_angle_rad, min(fb.max_line_angle_rad, approach))
+        goal = self._line_heading - approach
+        self.yaw_error = wrap_angle(goal - self.heading)
+        dt = self.world.dt_s
+        # the integral takes out the style's own turning (a feedforward of the one measured
+        # before the swim made it worse: that rate changes as the swimmer gets up to speed)
+        asked = fb.heading_gain_per_s * self.yaw_error + fb.heading_integral_per_s2 * (
+            self._integral + self.yaw_error * dt)
+        command = asked / self.turn_rate_rad_s
+        # integrate only while the command is not saturated (no wind-up)
+        if abs(command) < 1.0 or command * self.yaw_error < 0:
+            self._integral += self.yaw_error * dt
+        self.steer_command = max(-1.0, min(1.0, command))
+        return self.steer_command * self.turn_rate_rad_s
+
+
+def pelvis_heading(world: World) -> float:
+    """The pelvis' heading on the water (rad, counter-clockwise from +x)."""
+    R = world.data.body(world.body.root.name).xmat
+    return math.atan2(R[5], R[2])
+
+
+@dataclass(frozen=True)
+class TurnRates:
+    """What :func:`identify_turn_rates` measured: the style's own turn rate and, per pattern,
+    the rate (rad/s, > 0 counter-clockwise) at full command and the fraction of the pattern's
+    offsets that full command means (1, or less where the whole pattern rolls the swimmer too
+    far)."""
+
+    own_rad_s: float
+    rates_rad_s: Mapping[str, float]
+    scales: Mapping[str, float]
+
+
+def identify_turn_rates(make_world: Callable[[], World], style: Style,
+                        breathing: Breathing, feedback: Feedback,
+                        start_xy_m: tuple[float, float], settle_s: float,
+                        measure_s: float, max_roll_rad: float,
+                        scales: tuple[float, ...] = (1.0, 0.5)) -> TurnRates:
+    """How fast each steering pattern turns this style.
+
+    Short open-loop swims from rest (``make_world`` places a fresh swimmer), balance on: one
+    without steering (the style's own turn rate), and per pattern two, the pattern held at
+    +scale and at -scale; the turn rate is the heading's slope (a line fitted after
+    ``settle_s``, over ``measure_s``), the pattern's half the difference of its two. A pattern
+    whose swims roll beyond ``max_roll_rad`` is tried at the next smaller scale; one that rolls
+    so at every scale gets no rate (0).
+    """
+
+    def run(steer: tuple[str, float] | None) -> float | None:
+        world = make_world()
+        c = Controller(world, style, breathing, (start_xy_m[0] + 10.0, start_xy_m[1]),
+                       feedback, start_xy_m, steer=steer or ("", 0.0))
+        n_settle = round(settle_s / world.dt_s)
+        t = np.empty(round(measure_s / world.dt_s))
+        h = np.empty_like(t)
+        for step in range(n_settle + len(t)):
+            c.update()
+            if abs(c.roll_error) > max_roll_rad:
+                return None
+            if step >= n_settle:
+                t[step - n_settle] = world.data.time
+                h[step - n_settle] = pelvis_heading(world)
+            world.step()
+        return float(np.polyfit(t, np.unwrap(h), 1)[0])
+
+    own = run(None)
+    rates: dict[str, float] = {}
+    used: dict[str, float] = {}
+    for name in feedback.patterns:
+        rates[name], used[name] = 0.0, 0.0
+        for scale in scales:
+            up, down = run((name, scale)), run((name, -scale))
+            if up is not None and down is not None:
+                rates[name], used[name] = 0.5 * (up - down), scale
+                break
+    return TurnRates(own or 0.0, rates, used)

@@ -15,10 +15,10 @@ from typing import Annotated
 
 import mujoco
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from common import configio
-from common.configio import Strict
+from common.configio import Invalid, Strict
 from sim.body import build_body
 from sim.breathing import load_breathing
 from sim.config import (
@@ -27,7 +27,7 @@ from sim.config import (
     WaterConfig,
     sample_configs_dir,
 )
-from sim.control import Controller, FeedbackGains
+from sim.control import Controller, Feedback, TurnRates, identify_turn_rates, wrap_angle
 from sim.errors import ConfigError
 from sim.metrics import summarize
 from sim.style import load_style
@@ -37,29 +37,78 @@ from sim.world import PRONE_QUAT, World
 log = logging.getLogger(__name__)
 
 
-_NEAR_M = 3.0  # within this distance of the target, moving away again ends the swim
+class SteeringSettings(Strict):
+    """``steering`` in ``sample_configs/swim.yaml``."""
+
+    line_gain_per_m: Annotated[float, Field(ge=0)]
+    max_line_angle_deg: Annotated[float, Field(gt=0, le=90)]
+    heading_gain_per_s: Annotated[float, Field(ge=0)]
+    heading_integral_per_s2: Annotated[float, Field(ge=0)]
+    patterns: dict[str, dict[str, Annotated[float, Field(ge=-90, le=90)]]]
+    identify_settle_s: Annotated[float, Field(ge=0)]
+    identify_measure_s: Annotated[float, Field(gt=1)]
+    identify_max_roll_fraction: Annotated[float, Field(gt=0, le=1)]
+    min_turn_rate_deg_s: Annotated[float, Field(ge=0)]
+    steer_from_s: Annotated[float, Field(ge=0)]
+
+
+class FlipSettings(Strict):
+    prone: Annotated[float, Field(gt=0, le=180)]
+    supine: Annotated[float, Field(gt=0, le=180)]
 
 
 class SwimSettings(Strict):
-    """``sample_configs/swim.yaml``."""
+    """``sample_configs/swim.yaml`` (each key is documented there)."""
 
     start_m: tuple[float, float]
+    target_wall_margin_m: Annotated[float, Field(ge=0)]
+    min_cycles: Annotated[int, Field(ge=1)]
+    short_swim_speed_mps: Annotated[float, Field(gt=0)]
+    cycle_range_s: tuple[Annotated[float, Field(gt=0)], Annotated[float, Field(gt=0)]]
     reach_radius_m: Annotated[float, Field(gt=0)]
+    max_off_line_m: Annotated[float, Field(gt=0)]
+    max_off_line_turning_m: Annotated[float, Field(gt=0)]
+    join_deg: Annotated[float, Field(gt=0, le=90)]
+    near_m: Annotated[float, Field(gt=0)]
+    miss_progress_m: Annotated[float, Field(ge=0)]
+    miss_after_s: Annotated[float, Field(gt=0)]
+    wall_margin_m: Annotated[float, Field(ge=0)]
+    flip_deg: FlipSettings
     min_speed_mps: Annotated[float, Field(gt=0)]
     roll_gain: Annotated[float, Field(ge=0)]
-    yaw_gain: Annotated[float, Field(ge=0)]
-    line_gain_per_m: Annotated[float, Field(ge=0)]
     max_roll_offset_deg: Annotated[float, Field(ge=0, le=90)]
-    max_yaw_offset_deg: Annotated[float, Field(ge=0, le=90)]
+    steering: SteeringSettings
     record_hz: Annotated[float, Field(gt=0)]
+
+    def check(self) -> None:
+        lo, hi = self.cycle_range_s
+        if not lo < hi:
+            raise Invalid(("cycle_range_s",), f"the shortest cycle {lo:g} s must be below the "
+                                              f"longest {hi:g} s")
+        if self.near_m <= self.reach_radius_m:
+            raise Invalid(("near_m",), f"must exceed reach_radius_m ({self.reach_radius_m:g})")
 
     @classmethod
     def load(cls, path: Path | None = None) -> SwimSettings:
         return configio.load(cls, path or sample_configs_dir() / "swim.yaml")
 
+    def feedback(self) -> Feedback:
+        st = self.steering
+        return Feedback(
+            roll_gain=self.roll_gain, max_roll_offset_rad=math.radians(self.max_roll_offset_deg),
+            heading_gain_per_s=st.heading_gain_per_s,
+            heading_integral_per_s2=st.heading_integral_per_s2,
+            line_gain_per_m=st.line_gain_per_m,
+            max_line_angle_rad=math.radians(st.max_line_angle_deg),
+            patterns={name: {dof: math.radians(v) for dof, v in p.items()}
+                      for name, p in st.patterns.items()},
+            min_turn_rate_rad_s=math.radians(st.min_turn_rate_deg_s),
+            steer_from_s=st.steer_from_s)
+
 
 class SwimConfig(BaseModel):
-    """What to swim. Unset fields take the defaults of the config files."""
+    """What to swim. Unset fields take the defaults of the config files. Give one of
+    ``distance_m``, ``target_m`` and ``seconds``."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
@@ -75,6 +124,22 @@ class SwimConfig(BaseModel):
     water: Path | None = None
     settings: Path | None = None
 
+    @model_validator(mode="after")
+    def _one_goal(self) -> SwimConfig:
+        given = [f"{what} {value}" for what, value in (
+            ("a distance of", f"{self.distance_m:g} m" if self.distance_m is not None else None),
+            ("a target at", f"({self.target_m[0]:g}, {self.target_m[1]:g}) m"
+             if self.target_m is not None else None),
+            ("a time of", f"{self.seconds:g} s" if self.seconds is not None else None))
+            if value is not None]
+        if len(given) > 1:
+            raise ValueError("give either a distance, a target or seconds, not both (got "
+                             + " and ".join(given) + ")")
+        return self
+
+
+STOP_REASONS = ("reached", "missed", "wall", "flipped", "time_limit")
+
 
 def _start_quat(orientation: str) -> tuple[float, float, float, float]:
     if orientation == "prone":
@@ -85,11 +150,64 @@ def _start_quat(orientation: str) -> tuple[float, float, float, float]:
     return tuple(q)
 
 
+def _goal(config: SwimConfig, settings: SwimSettings, pool, start: np.ndarray,
+          style_name: str, cycle_s: float) -> np.ndarray:
+    """The target relative to the start, checked against the pool and the shortest swim."""
+    margin = settings.target_wall_margin_m
+    if config.target_m is not None:
+        target_rel = np.array(config.target_m, dtype=float)
+        what = f"target ({target_rel[0]:g}, {target_rel[1]:g}) m"
+    elif config.distance_m is not None:
+        target_rel = np.array([config.distance_m, 0.0])
+        what = f"--distance {config.distance_m:g} m"
+    elif config.seconds is not None:
+        # just steer down the lane, toward the far end
+        return np.array([pool.length_m - margin - start[0], 0.0])
+    else:
+        raise ConfigError("give a distance, a target or a number of seconds to swim")
+    room = pool.length_m - margin - start[0]
+    if config.distance_m is not None and config.distance_m > room:
+        raise ConfigError(f"{what} is longer than the pool allows ({room:g} m from the start "
+                          f"at x = {start[0]:g} m in a {pool.length_m:g} m pool, the target "
+                          f"{margin:g} m from the wall; set a longer pool in the water config)")
+    target = start + target_rel
+    if not (margin <= target[0] <= pool.length_m - margin
+            and abs(target[1]) <= pool.width_m / 2 - margin):
+        raise ConfigError(f"{what} from the start lies outside the pool "
+                          f"({pool.length_m:g} x {pool.width_m:g} m, the start at "
+                          f"x = {start[0]:g}, y = {start[1]:g} m, targets {margin:g} m inside "
+                          f"the walls)")
+    d = float(np.hypot(*target_rel))
+    if d < 1e-6:
+        raise ConfigError(f"{what} is the start itself; give a target away from it")
+    shortest = (settings.reach_radius_m
+                + settings.min_cycles * cycle_s * settings.short_swim_speed_mps)
+    if d < shortest:
+        raise ConfigError(
+            f"{what} is too short: {style_name} needs at least {shortest:.1f} m to swim "
+            f"{settings.min_cycles} stroke cycles (reach radius {settings.reach_radius_m:g} m "
+            f"+ {settings.min_cycles} x {cycle_s:g} s x {settings.short_swim_speed_mps:g} m/s, "
+            f"sample_configs/swim.yaml)")
+    return target_rel
+
+
+_TURN_RATES: dict[str, TurnRates] = {}  # identified turn rates by everything they depend on
+
+
+def _turn_rates(key: str, identify: Callable[[], TurnRates]) -> TurnRates:
+    if key not in _TURN_RATES:
+        if len(_TURN_RATES) > 64:
+            _TURN_RATES.clear()
+        _TURN_RATES[key] = identify()
+    return _TURN_RATES[key]
+
+
 def simulate(config: SwimConfig,
              progress: Callable[[float], None] | None = None) -> Trajectory:
-    """Swim ``config.style`` until the target is reached (or ``seconds`` pass); return the
-    recorded Trajectory, its summary in ``metadata["summary"]``. ``progress`` gets the done
-    fraction from time to time."""
+    """Swim ``config.style`` until the target is reached (or ``seconds`` pass), or until a stop
+    rule ends it (``sample_configs/swim.yaml``); return the recorded Trajectory, its summary in
+    ``metadata["summary"]`` (with ``stop_reason`` and ``stop_detail``). ``progress`` gets the
+    done fraction from time to time."""
     swimmer_cfg = SwimmerConfig.load(config.swimmer)
     water_cfg = configio.override(WaterConfig.load(config.water), "--voxels",
                                   voxels_per_axis=config.voxels_per_axis)
@@ -97,38 +215,44 @@ def simulate(config: SwimConfig,
     settings = SwimSettings.load(config.settings)
     body = build_body(swimmer_cfg)
     style = load_style(config.style, body, config.cycle_duration_s)
+    lo, hi = settings.cycle_range_s
+    if not lo <= style.cycle_duration_s <= hi:
+        where = (f"--cycle {config.cycle_duration_s:g} s" if config.cycle_duration_s is not None
+                 else f"{style.source}: cycle_duration_s {style.cycle_duration_s:g} s")
+        raise ConfigError(f"{where} is outside the human range of {lo:g}-{hi:g} s a stroke "
+                          f"cycle (cycle_range_s in sample_configs/swim.yaml)")
+    dofs = {d.name for d in body.dofs}
+    for name, pattern in settings.steering.patterns.items():
+        for dof in pattern:
+            if dof not in dofs:
+                raise ConfigError(f"swim settings: steering.patterns.{name}: unknown joint "
+                                  f"{dof!r}; known: {', '.join(sorted(dofs))}")
     pool = water_cfg.pool
     start = np.array(settings.start_m, dtype=float)
-
-    if config.target_m is not None:
-        target_rel = np.array(config.target_m, dtype=float)
-    elif config.distance_m is not None:
-        target_rel = np.array([config.distance_m, 0.0])
-    elif config.seconds is not None:
-        target_rel = np.array([pool.length_m - start[0] - 1.0, 0.0])  # just steer down the lane
-    else:
-        raise ConfigError("give a distance, a target or a number of seconds to swim")
+    target_rel = _goal(config, settings, pool, start, style.name, style.cycle_duration_s)
     target = start + target_rel
-    room = pool.length_m - start[0]
-    if config.distance_m is not None and config.distance_m > room - 1.0:
-        raise ConfigError(f"--distance {config.distance_m:g} m is longer than the pool allows "
-                          f"({room - 1.0:g} m from the start at x = {start[0]:g} m in a "
-                          f"{pool.length_m:g} m pool; set a longer pool in the water config)")
-    if not (0.5 <= target[0] <= pool.length_m - 0.5
-            and abs(target[1]) <= pool.width_m / 2 - 0.5):
-        raise ConfigError(f"target ({target_rel[0]:g}, {target_rel[1]:g}) m from the start "
-                          f"lies outside the pool ({pool.length_m:g} x {pool.width_m:g} m, "
-                          f"the start at x = {start[0]:g}, y = {start[1]:g} m)")
 
-    world = World(body, water_cfg)
     lungs = body.lungs or (body.root.name, body.root.density_kg_m3, body.root.density_kg_m3)
     breathing = load_breathing(config.breathing or style.breathing, style.n_poses,
                                style.pose_duration_s, lungs[1], lungs[2])
-    gains = FeedbackGains(settings.roll_gain, settings.yaw_gain, settings.line_gain_per_m,
-                          math.radians(settings.max_roll_offset_deg),
-                          math.radians(settings.max_yaw_offset_deg))
-    world.place((start[0], start[1], 0.0), _start_quat(style.orientation))
-    controller = Controller(world, style, breathing, tuple(target), gains, tuple(start))
+    feedback = settings.feedback()
+    quat = _start_quat(style.orientation)
+    flip_deg = getattr(settings.flip_deg, style.orientation)
+
+    def fresh_world() -> World:
+        w = World(body, water_cfg)
+        w.place((start[0], start[1], 0.0), quat)
+        return w
+
+    key = repr((style, breathing.name, swimmer_cfg.model_dump_json(),
+                water_cfg.model_dump_json(), settings.model_dump_json()))
+    rates = _turn_rates(key, lambda: identify_turn_rates(
+        fresh_world, style, breathing, feedback, tuple(start),
+        settings.steering.identify_settle_s, settings.steering.identify_measure_s,
+        math.radians(flip_deg * settings.steering.identify_max_roll_fraction)))
+    world = fresh_world()
+    controller = Controller(world, style, breathing, tuple(target), feedback, tuple(start),
+                            turn_rates=rates)
 
     if config.seconds is not None:
         t_end = config.seconds
@@ -137,44 +261,46 @@ def simulate(config: SwimConfig,
     n_steps = math.ceil(t_end / world.dt_s)
     every = max(1, round(1.0 / (settings.record_hz * world.dt_s)))
     rec = _Recorder(world, n_steps // every + 2)
-    d = world.data
-    head = d.body("head")
-    reached = False
-    closest = math.inf
-    growing = 0  # steps since the distance to the target last shrank
+    stops = _StopRules(world, settings, style.orientation, flip_deg, start, target,
+                       aiming=config.seconds is None)
+    stop = None
     wall = time.perf_counter()
     for step in range(n_steps):
         controller.update()
         if step % every == 0:
             rec.sample(controller)
+        stop = stops.check(controller)
+        if stop is not None:
+            break
         world.step()
-        if config.seconds is None:
-            dist = math.hypot(head.xpos[0] - target[0], head.xpos[1] - target[1])
-            if dist <= settings.reach_radius_m:
-                reached = True
-                break
-            # near the target and past the closest approach for half a second: missed it
-            growing = 0 if dist < closest else growing + 1
-            closest = min(closest, dist)
-            if closest < _NEAR_M and growing * world.dt_s > 0.5:
-                break
         if progress is not None and step % 100 == 0:
             progress(step / n_steps)
     wall = time.perf_counter() - wall
-    controller.update()
+    if stop is None:
+        controller.update()
+        stop = stops.check(controller) or stops.time_up(t_end, config.seconds is not None)
     rec.sample(controller)
+    reason, detail = stop
+    reached = reason == "reached"
     if config.seconds is not None:
-        reached = bool(math.hypot(*(head.xpos[:2] - target)) <= settings.reach_radius_m)
+        reached = stops.head_distance() <= settings.reach_radius_m
     traj = rec.trajectory(style)
     summary = summarize(traj, style, start=start, reached=reached,
-                        realtime_factor=d.time / max(wall, 1e-9))
+                        realtime_factor=world.data.time / max(wall, 1e-9))
     summary.update(voxels_per_axis=water_cfg.voxels_per_axis,
-                   fluid_model=water_cfg.fluid_model, breathing=breathing.name)
+                   fluid_model=water_cfg.fluid_model, breathing=breathing.name,
+                   stop_reason=reason, stop_detail=detail)
     traj.metadata.update(
         style=style.name, cycle_duration_s=style.cycle_duration_s,
         voxels_per_axis=water_cfg.voxels_per_axis, fluid_model=water_cfg.fluid_model,
         breathing=breathing.name, orientation=style.orientation,
         start_m=start.tolist(), target_m=target.tolist(), timestep_s=world.dt_s,
+        steering={"own_turn_rate_deg_s": math.degrees(rates.own_rad_s),
+                  "turn_rates_deg_s": {k: math.degrees(v)
+                                       for k, v in rates.rates_rad_s.items()},
+                  "scales": dict(rates.scales),
+                  "used": [k for k, v in rates.rates_rad_s.items()
+                           if abs(v) >= feedback.min_turn_rate_rad_s]},
         config={"swim": config.model_dump(mode="json"),
                 "swimmer": swimmer_cfg.model_dump(mode="json"),
                 "water": water_cfg.model_dump(mode="json"),
@@ -184,6 +310,89 @@ def simulate(config: SwimConfig,
         progress(1.0)
     log.info("swim: %s", summary)
     return traj
+
+
+class _StopRules:
+    """The rules that end a swim early (``sample_configs/swim.yaml``, "When a swim stops")."""
+
+    def __init__(self, world: World, s: SwimSettings, orientation: str, flip_deg: float,
+                 start: np.ndarray, target: np.ndarray, aiming: bool):
+        self.world, self.s, self.aiming = world, s, aiming
+        self.orientation, self.flip_deg = orientation, flip_deg
+        self.target = target
+        self.head = world.data.body("head")
+        self.sites = [world.model.site(k.name).id for k in world.body.keypoints]
+        self.site_names = [k.name for k in world.body.keypoints]
+        line = target - start
+        self.length = float(np.linalg.norm(line))
+        self.unit = line / self.length
+        self.start = start
+        self.start_dist = self.head_distance()
+        self.closest = math.inf
+        self.growing_s = 0.0
+        # heading along the line yet? From the start, if it lies ahead (within join_deg); a
+        # target off the lane's axis needs a turn first
+        self.joined = abs(math.atan2(self.unit[1], self.unit[0])) <= math.radians(s.join_deg)
+        pool = world.water_cfg.pool
+        m = s.wall_margin_m
+        self.box = (m, pool.length_m - m, -pool.width_m / 2 + m, pool.width_m / 2 - m)
+
+    def head_distance(self) -> float:
+        return math.hypot(self.head.xpos[0] - self.target[0], self.head.xpos[1] - self.target[1])
+
+    def check(self, c: Controller) -> tuple[str, str] | None:
+        s, t = self.s, self.world.data.time
+        roll = math.degrees(abs(c.roll_error))
+        if roll > self.flip_deg:
+            return "flipped", (f"rolled over at {t:.1f} s: the pelvis {roll:.0f} deg from "
+                               f"{self.orientation} (limit {self.flip_deg:g})")
+        xy = self.world.data.site_xpos[self.sites, :2]
+        x0, x1, y0, y1 = self.box
+        bad = (xy[:, 0] < x0) | (xy[:, 0] > x1) | (xy[:, 1] < y0) | (xy[:, 1] > y1)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            x, y = xy[i]
+            which = ("start" if x < x0 else "far" if x > x1 else
+                     "right" if y < y0 else "left")
+            return "wall", (f"the {self.site_names[i]} reached the {which} wall at {t:.1f} s "
+                            f"(x = {x:.2f}, y = {y:.2f} m)")
+        if not self.aiming:
+            return None
+        dist = self.head_distance()
+        if dist <= s.reach_radius_m:
+            return "reached", f"the head came within {s.reach_radius_m:g} m of the target"
+        rel = self.head.xpos[:2] - self.start
+        along = float(rel @ self.unit)
+        off = float(self.unit[0] * rel[1] - self.unit[1] * rel[0])
+        if not self.joined:
+            heading_off = abs(wrap_angle(c.heading - math.atan2(self.unit[1], self.unit[0])))
+            self.joined = (heading_off <= math.radians(s.join_deg)
+                           and abs(off) <= s.max_off_line_m / 2
+                           and t >= s.steering.identify_settle_s)
+        limit = s.max_off_line_m if self.joined else s.max_off_line_turning_m
+        if abs(off) > limit:
+            return "missed", (f"the head strayed {abs(off):.1f} m to the "
+                              f"{'left' if off > 0 else 'right'} of the line to the target "
+                              f"at {t:.1f} s (limit {limit:g} m)")
+        if along > self.length + s.reach_radius_m:
+            return "missed", (f"the head passed the target {abs(off):.1f} m to the "
+                              f"{'left' if off > 0 else 'right'} of it at {t:.1f} s")
+        armed = dist < s.near_m and dist < self.start_dist - s.miss_progress_m
+        if armed:
+            self.growing_s = 0.0 if dist < self.closest else self.growing_s + self.world.dt_s
+            self.closest = min(self.closest, dist)
+            if self.growing_s > s.miss_after_s:
+                return "missed", (f"the head passed {self.closest:.2f} m from the target and "
+                                  f"moved away for {s.miss_after_s:g} s (reach radius "
+                                  f"{s.reach_radius_m:g} m)")
+        return None
+
+    def time_up(self, t_end: float, timed: bool) -> tuple[str, str]:
+        if timed:
+            return "time_limit", f"swam the {t_end:g} s asked for"
+        return "time_limit", (f"did not reach the target in {t_end:.0f} s (its distance at "
+                              f"{self.s.min_speed_mps:g} m/s); the head ended "
+                              f"{self.head_distance():.1f} m from it")
 
 
 class _Recorder:
@@ -208,7 +417,7 @@ class _Recorder:
 
     def sample(self, c: Controller) -> None:
         d, i = self.world.data, self.n
-        if i >= len(self.t):
+        if i >= len(self.t) or (i and d.time <= self.t[i - 1]):  # full, or this instant taken
             return
         self.t[i] = d.time
         self.pos[i] = d.geom_xpos[self.geoms]
