@@ -14,6 +14,8 @@ yuv420p) 0.40 px (0.18) and 0.38 px (0.14). The bounds asserted are the brief's,
 
 from __future__ import annotations
 
+import shutil
+
 import cv2
 import numpy as np
 import onnx
@@ -21,11 +23,12 @@ import pytest
 from typer.testing import CliRunner
 
 from common.errors import ConfigError
+from common.paths import sample_configs_dir
 from vision.errors import VisionError
 from vision.keypoints import SKELETON, layout_for_count, load_layout
 from vision.markers import default_palette_path, load_palette
 from vision.pose import load_model
-from vision.pose.marker_model import WATER_RGB, marker_pose_model, write_marker_model
+from vision.pose.marker_model import default_water_rgb, marker_pose_model, write_marker_model
 
 W, H = 1280, 720
 SHIFT = 8  # cv2 fixed-point bits: centres and radii in 1/256 px
@@ -84,7 +87,7 @@ def scene(seed: int = 3, absent: tuple[str, ...] = ()):
 
 def fog(img: np.ndarray, a: float) -> np.ndarray:
     """The renderer's underwater fade: ``out = c a + water (1 - a)``, every pixel."""
-    water_bgr = np.array(WATER_RGB[::-1])
+    water_bgr = np.array(default_water_rgb()[::-1])
     return np.clip(np.rint(img * a + water_bgr * (1 - a)), 0, 255).astype(np.uint8)
 
 
@@ -294,3 +297,16 @@ def test_cli_errors_are_one_line_and_write_nothing(tmp_path, capsys, args, messa
 
 def test_the_default_palette_is_the_shipped_one():
     assert default_palette_path().name == "markers.yaml" and default_palette_path().is_file()
+
+
+def test_the_water_colour_is_the_render_configs(tmp_path, monkeypatch):
+    """One source of truth: the model's fog colour is colors.water of render.yaml."""
+    configs = tmp_path / "configs"
+    shutil.copytree(sample_configs_dir(), configs)
+    render = configs / "render.yaml"
+    text = render.read_text()
+    assert "  water: [40, 120, 160]" in text
+    assert default_water_rgb() == (40.0, 120.0, 160.0)
+    render.write_text(text.replace("  water: [40, 120, 160]", "  water: [30, 110, 170]"))
+    monkeypatch.setenv("STROKELAB_CONFIGS", str(configs))
+    assert default_water_rgb() == (30.0, 110.0, 170.0)

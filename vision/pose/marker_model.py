@@ -12,7 +12,7 @@ shrink that frame 4.4x: 5 px markers become 1 px blobs, too small to find or to 
 pixel (s*i, s*j) as the heatmap adapter decodes it (DARK, score = peak value). The graph:
 
 1. **Pixels back, relative to the water.** ``q = rgb - w = input * std + (mean - w)``
-   [1,3,H,W], ``w`` the water colour (``colors.water`` of render.yaml, (40, 120, 160)).
+   [1,3,H,W], ``w`` the water colour (``colors.water``, read from render.yaml; (40, 120, 160)).
 2. **Fog lines.** Markers are unlit, so marker k of colour ``c_k`` is seen as
    ``w + a (c_k - w)``, the fog factor ``a`` (0.6-1) fading it toward the water: a line in
    RGB through ``w``. With ``e_k = c_k - w``, per keypoint [1,18,H,W]: the fog factor a pixel
@@ -72,11 +72,17 @@ log = logging.getLogger(__name__)
 __all__ = ["MarkerPalette", "card_text", "load_palette", "marker_pose_model",
            "write_marker_model"]
 
-#: What fog fades everything under water toward (``colors.water`` of sample_configs/render.yaml).
-WATER_RGB = (40.0, 120.0, 160.0)
 LAYOUT = "skeleton18"
 #: (w, h) px: landscape, as swimmers and 16:9 footage are (see the module docstring).
 INPUT_SIZE = (512, 288)
+
+
+def default_water_rgb() -> tuple[float, float, float]:
+    """What fog fades everything under water toward: ``colors.water`` of the render config
+    (``sample_configs/render.yaml``), the one place it is set."""
+    from vision.render.config import load_render_config
+
+    return tuple(float(c) for c in load_render_config().colors.water)
 
 
 def _gaussian(sigma: float) -> np.ndarray:
@@ -87,11 +93,12 @@ def _gaussian(sigma: float) -> np.ndarray:
     return k / k.sum()
 
 
-def fog_line_separation(palette: MarkerPalette, water_rgb=WATER_RGB, t_min: float = 0.5
+def fog_line_separation(palette: MarkerPalette, water_rgb=None, t_min: float = 0.5
                         ) -> float:
     """The smallest RGB distance between two markers' fog lines ``w + t (c - w)``,
-    ``t_min <= t <= 1`` (sampled): how far apart the model's colour matches are."""
-    w = np.asarray(water_rgb, float)
+    ``t_min <= t <= 1`` (sampled): how far apart the model's colour matches are. ``water_rgb``
+    ``w`` defaults to :func:`default_water_rgb`."""
+    w = np.asarray(default_water_rgb() if water_rgb is None else water_rgb, float)
     t = np.linspace(t_min, 1.0, 101)[:, None]
     segs = [w + t * (c - w) for c in palette.rgb.astype(float)]
     best = np.inf
@@ -133,7 +140,7 @@ class _Graph:
 
 
 def marker_pose_model(palette: MarkerPalette, input_size: tuple[int, int] = INPUT_SIZE,
-                      stride: int = 4, *, water_rgb: tuple[float, float, float] = WATER_RGB,
+                      stride: int = 4, *, water_rgb: tuple[float, float, float] | None = None,
                       match_rgb: float = 20.0, fog_min: float = 0.5, edge_rgb: float = 45.0,
                       t_bg: float = 0.2, scales_px: tuple[float, ...] = (4.0, 6.0, 10.0),
                       kappa: float = 0.01) -> onnx.ModelProto:
@@ -143,11 +150,12 @@ def marker_pose_model(palette: MarkerPalette, input_size: tuple[int, int] = INPU
     ``(pixel - mean) / std`` with the heatmap format's ImageNet mean/std in 0..255 units) ->
     ``heatmaps [1,18,h/stride,w/stride]`` float32, peaks 0..1, keypoints in SKELETON order.
 
-    ``water_rgb``: the fog colour, RGB 0-255. A pixel is a marker's core when it lies within
-    ``match_rgb`` (RGB units) of the marker's fog line at a fog factor above ``fog_min``. The
-    evidence near a core is ``relu(t - t_bg) * exp(-d^2 / (2 edge_rgb^2))``. ``scales_px``:
-    the smoothing Gaussians' standard deviations, input px, increasing, the first > 0.8 *
-    stride (anti-aliasing); ``kappa``: the smoothed evidence at which the score is 0.5.
+    ``water_rgb``: the fog colour, RGB 0-255 (default: :func:`default_water_rgb`). A pixel is
+    a marker's core when it lies within ``match_rgb`` (RGB units) of the marker's fog line at
+    a fog factor above ``fog_min``. The evidence near a core is
+    ``relu(t - t_bg) * exp(-d^2 / (2 edge_rgb^2))``. ``scales_px``: the smoothing Gaussians'
+    standard deviations, input px, increasing, the first > 0.8 * stride (anti-aliasing);
+    ``kappa``: the smoothed evidence at which the score is 0.5.
     Raises ValueError for an impossible setting.
     """
     w_in, h_in = (int(v) for v in input_size)
@@ -164,6 +172,7 @@ def marker_pose_model(palette: MarkerPalette, input_size: tuple[int, int] = INPU
         raise ValueError("marker model: need match_rgb, edge_rgb, kappa > 0 and "
                          "0 <= t_bg < fog_min <= 1")
     preset = format_presets()["heatmap"]  # its mean/std, taken as RGB (the card says so)
+    water_rgb = default_water_rgb() if water_rgb is None else water_rgb
     w = np.asarray(water_rgb, float)
     e = palette.rgb.astype(float) - w  # [18,3] marker colour - water
     norm = np.linalg.norm(e, axis=1)  # [18] |e_k|
