@@ -1,0 +1,115 @@
+"""The event detector and the cycle counter on the simulated reference strokes (ground truth:
+the state machine's own cycle), seen in 3D from the side and through a calibrated camera: one
+detector, the same events either way."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from app.analysis.angles import sagittal_frame, swimmer_frame
+from app.analysis.cycles import cycles_at, stroke_period
+from app.analysis.events import crossings, detect_events
+from app.analysis.water import height_above_water_px
+from common.paths import sample_configs_dir
+from vision.camera import load_camera
+
+STYLES = ("front_crawl", "backstroke", "butterfly", "breaststroke")
+ALTERNATING = {"front_crawl", "backstroke"}
+
+
+@pytest.fixture(scope="module", params=STYLES)
+def swim(request):
+    from sim import SwimConfig, simulate
+
+    tr = simulate(SwimConfig(style=request.param, seconds=12.0))
+    names = tuple(tr.keypoint_names)
+    pts = sagittal_frame(tr.keypoints, names)
+    period = stroke_period(tr.t, pts, names)
+    ev = detect_events(tr.t, pts, names, period, height=tr.keypoints[..., 2])
+    return request.param, tr, names, period, ev
+
+
+def test_the_period_is_the_cycle_of_the_state_machine(swim):
+    _, tr, _, period, _ = swim
+    assert period == pytest.approx(tr.metadata["cycle_duration_s"], rel=0.02)
+
+
+def test_each_cycle_holds_one_of_each_arm_event_in_order(swim):
+    style, tr, _, period, ev = swim
+    c = cycles_at(ev["l_entry"], "l_entry", period)
+    assert c.count >= int(12.0 / period) - 3
+    steady = c.durations_s[2:]  # after the start from rest; the hand's entry varies a little
+    assert steady.mean() == pytest.approx(tr.metadata["cycle_duration_s"], rel=0.03)
+    np.testing.assert_allclose(steady, tr.metadata["cycle_duration_s"], rtol=0.08)
+    for a, b in zip(c.starts_s, c.ends_s, strict=True):
+        for name in ("l_under_shoulder", "l_exit"):
+            inside = ev[name][(ev[name] > a) & (ev[name] < b)]
+            assert len(inside) == 1, (style, name, a, b, ev[name])
+        assert a < ev["l_under_shoulder"][(ev["l_under_shoulder"] > a)][0] < \
+            ev["l_exit"][ev["l_exit"] > a][0] < b
+
+
+def test_the_arms_keep_their_style_timing(swim):
+    """Alternating strokes: the right arm enters half a cycle after the left; symmetric
+    strokes: together."""
+    style, _, _, period, ev = swim
+    left, right = ev["l_entry"][2:], ev["r_entry"]
+    lag = np.array([(right[right > x] - x).min() / period for x in left if (right > x).any()])
+    want = 0.5 if style in ALTERNATING else 0.0
+    lag = np.where(lag > 0.75, lag - 1.0, lag)
+    np.testing.assert_allclose(lag, want, atol=0.1)
+
+
+def test_kicks_turn_down_and_up_in_turn(swim):
+    _, _, _, _, ev = swim
+    down, up = ev["l_kick_down"], ev["l_kick_up"]
+    both = sorted([(x, "d") for x in down] + [(x, "u") for x in up])
+    kinds = "".join(k for _, k in both)
+    assert len(kinds) >= 8 and "dd" not in kinds and "uu" not in kinds
+
+
+@pytest.mark.parametrize(("style", "events"), [
+    ("front_crawl", ("l_sweep_end", "r_sweep_end", "l_under_shoulder", "l_kick_down")),
+    ("butterfly", ("l_sweep_end", "r_sweep_end", "l_kick_down", "r_kick_up")),
+])
+def test_through_a_side_camera_the_same_events(style, events):
+    """The swim projected through the sample side-window camera, kept in the middle of its
+    view (as a camera that pans with the swimmer): the body-relative events in the image are
+    those of the 3D swim, within two samples. (Entry and exit through the water line carry a
+    perspective bias from the hand's distance off the lane's plane: docs/analysis.md.)"""
+    from sim import SwimConfig, simulate
+
+    cam = load_camera(sample_configs_dir() / "cameras" / "side_window.toml")
+    tr = simulate(SwimConfig(style=style, seconds=10.0))
+    names = tuple(tr.keypoint_names)
+    hips = tr.keypoints[:, [names.index("l_hip"), names.index("r_hip")], 0].mean(axis=1)
+    kp = tr.keypoints + np.array([0.0, -8.75, 0.0])
+    kp[..., 0] += (cam.position_m[0] - hips)[:, None]
+    px = cam.project(kp.reshape(-1, 3)).reshape(len(kp), -1, 2)
+    assert cam.in_frame(px.reshape(-1, 2)).all()
+    x_range = (float(kp[..., 0].min()) - 1, float(kp[..., 0].max()) + 1)
+    h = height_above_water_px(px, cam, -8.75, x_range)
+    pts2 = swimmer_frame(px, names)
+    period = stroke_period(tr.t, pts2, names)
+    ev2 = detect_events(tr.t, pts2, names, period, height=h)
+    pts3 = sagittal_frame(kp, names)
+    ev3 = detect_events(tr.t, pts3, names, stroke_period(tr.t, pts3, names),
+                        height=kp[..., 2])
+    dt = float(np.median(np.diff(tr.t)))
+    for name in events:
+        a, b = ev3[name], ev2[name]
+        assert len(a) == len(b) and len(a) >= 5, (name, a, b)
+        np.testing.assert_allclose(b, a, atol=2 * dt, err_msg=name)
+
+
+def test_crossings_need_hysteresis_and_dwell():
+    t = np.arange(0, 4, 0.01)
+    x = np.cos(2 * np.pi * t)  # down through zero at 0.25, 1.25, ...
+    x[60:63] = -0.001  # a touch below zero, inside the band: no event
+    got = crossings(t, x, band=0.05, downward=True, dwell_s=0.2)
+    np.testing.assert_allclose(got, [0.25, 1.25, 2.25, 3.25], atol=1e-3)
+    dip = x.copy()
+    dip[150:160] = -0.5  # under for 0.1 s in the middle of a high: not an entry
+    dip[140:150] = 0.6
+    assert len(crossings(t, dip, 0.05, True, dwell_s=0.2)) == 4
