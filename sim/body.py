@@ -209,13 +209,3 @@ def _tree_order(segments: dict[str, SegmentConfig]) -> list[tuple[str, SegmentCo
             raise ValueError(f"segments form a cycle: {pending}")
     return [(n, segments[n]) for n in done]
 
-
-def lone_box(size_m: tuple[float, float, float], density_kg_m3: float,
-             drag_coefficient: float = 1.0, name: str = "box") -> Body:
-    """A single free box: the test body of Archimedes and terminal-velocity checks."""
-    volume = math.prod(size_m)
-    seg = Segment(name=name, parent=None, joint=None, origin_m=(0.0, 0.0, 0.0),
-                  center_m=(0.0, 0.0, 0.0), half_size_m=tuple(0.5 * s for s in size_m),
-                  mass_kg=density_kg_m3 * volume, density_kg_m3=density_kg_m3,
-                  drag_coefficient=drag_coefficient)
-    return Body(segments=(seg,))

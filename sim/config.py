@@ -8,7 +8,7 @@ rest of :mod:`sim` works in SI units and radians.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated, Literal, get_args
 
 from pydantic import Field, StrictInt, field_validator
 
@@ -20,9 +20,12 @@ Positive = Annotated[float, Field(gt=0)]
 Vec3 = tuple[float, float, float]
 PositiveVec3 = tuple[Positive, Positive, Positive]
 
+# The drag laws' names, in one place: the schema's Literal is built from the tuple (the CLI's
+# choices read FLUID_MODELS too).
 FLUID_MODELS = ("surface", "thesis")
-FluidModel = Literal["surface", "thesis"]
+FluidModel = Literal[FLUID_MODELS]
 VOXELS_MIN, VOXELS_MAX = 1, 32
+assert get_args(FluidModel) == FLUID_MODELS
 
 
 

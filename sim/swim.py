@@ -219,7 +219,7 @@ def simulate(config: SwimConfig,
     if not lo <= style.cycle_duration_s <= hi:
         where = (f"--cycle {config.cycle_duration_s:g} s" if config.cycle_duration_s is not None
                  else f"{style.source}: cycle_duration_s {style.cycle_duration_s:g} s")
-        raise ConfigError(f"{where} is outside the human range of {lo:g}-{hi:g} s a stroke "
+        raise ConfigError(f"{where} is outside the human range of {lo:g}-{hi:g} s for a stroke "
                           f"cycle (cycle_range_s in sample_configs/swim.yaml)")
     dofs = {d.name for d in body.dofs}
     for name, pattern in settings.steering.patterns.items():

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from sim import fluid
-from sim.body import lone_box
 from sim.config import WaterConfig
 from sim.world import World
+from tests.sim.boxes import lone_box
 from tests.sim.reference import box_corners, submerged_volume, surface_drag_brute_force
 
 RHO = 996.6

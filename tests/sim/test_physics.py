@@ -10,12 +10,13 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from sim.body import build_body, lone_box
+from sim.body import build_body
 from sim.config import PoolConfig
 from sim.errors import SimulationDiverged
 from sim.floating import float_swimmer
 from sim.pose import load_pose
 from sim.world import PRONE_QUAT, World
+from tests.sim.boxes import lone_box
 from tests.sim.reference import box_corners, submerged_volume
 
 
