@@ -12,13 +12,14 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
+    from common.progress import Progress
     from sim.swim import SwimConfig
     from sim.trajectory import Trajectory
 
 __all__ = ["SwimConfig", "Trajectory", "simulate"]
 
 
-def simulate(config: SwimConfig, progress=None) -> Trajectory:
+def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory:
     """Swim a style (see :func:`sim.swim.simulate`); imported lazily so that ``import sim`` stays
     light."""
     from sim.swim import simulate as _simulate

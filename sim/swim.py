@@ -19,6 +19,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from common import configio
 from common.configio import Invalid, Strict
+from common.progress import Progress, report
 from sim.body import build_body
 from sim.breathing import load_breathing
 from sim.config import (
@@ -202,12 +203,11 @@ def _turn_rates(key: str, identify: Callable[[], TurnRates]) -> TurnRates:
     return _TURN_RATES[key]
 
 
-def simulate(config: SwimConfig,
-             progress: Callable[[float], None] | None = None) -> Trajectory:
+def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory:
     """Swim ``config.style`` until the target is reached (or ``seconds`` pass), or until a stop
     rule ends it (``sample_configs/swim.yaml``); return the recorded Trajectory, its summary in
-    ``metadata["summary"]`` (with ``stop_reason`` and ``stop_detail``). ``progress`` gets the
-    done fraction from time to time."""
+    ``metadata["summary"]`` (with ``stop_reason`` and ``stop_detail``). Reports stage
+    ``"swim"`` in simulated seconds (:mod:`common.progress`), up to the time limit."""
     swimmer_cfg = SwimmerConfig.load(config.swimmer)
     water_cfg = configio.override(WaterConfig.load(config.water), "--voxels",
                                   voxels_per_axis=config.voxels_per_axis)
@@ -273,8 +273,8 @@ def simulate(config: SwimConfig,
         if stop is not None:
             break
         world.step()
-        if progress is not None and step % 100 == 0:
-            progress(step / n_steps)
+        if step % 100 == 0:
+            report(progress, "swim", step * world.dt_s, n_steps * world.dt_s)
     wall = time.perf_counter() - wall
     if stop is None:
         controller.update()
@@ -306,8 +306,7 @@ def simulate(config: SwimConfig,
                 "water": water_cfg.model_dump(mode="json"),
                 "settings": settings.model_dump(mode="json")},
         summary=summary)
-    if progress is not None:
-        progress(1.0)
+    report(progress, "swim", n_steps * world.dt_s, n_steps * world.dt_s)
     log.info("swim: %s", summary)
     return traj
 
