@@ -1,7 +1,9 @@
 """The skeleton vocabulary and the keypoint layouts of pose models, both read from data.
 
-``SKELETON`` is the tuple of the 18 strokelab keypoint names of ``sample_configs/skeleton.yaml``
-(DESIGN.md), in that order. A :class:`Layout` (``sample_configs/layouts/<name>.yaml``) lists a
+:func:`skeleton` gives the tuple of the 18 strokelab keypoint names of
+``sample_configs/skeleton.yaml`` (DESIGN.md), in that order, read on first use (importing this
+module reads nothing); ``vision.keypoints.SKELETON`` is the same tuple, looked up through the
+module's ``__getattr__``. A :class:`Layout` (``sample_configs/layouts/<name>.yaml``) lists a
 model's keypoints in its output order and maps each skeleton name onto them:
 
 - ``l_wrist: left_wrist``: direct, the model's point as it is;
@@ -14,6 +16,7 @@ from __future__ import annotations
 
 from functools import cache
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from pydantic import Field
@@ -22,10 +25,6 @@ from common import configio
 from common.configio import Invalid, Strict
 from common.paths import sample_configs_dir
 from vision.errors import VisionError
-
-configs_dir = sample_configs_dir  # the shipped configs' folder (common.paths)
-
-
 
 
 class _SkeletonFile(Strict):
@@ -39,16 +38,23 @@ class _SkeletonFile(Strict):
             seen.add(name)
 
 
-def _load_skeleton() -> tuple[str, ...]:
-    return tuple(configio.load(_SkeletonFile, configs_dir() / "skeleton.yaml").keypoints)
+@cache
+def skeleton() -> tuple[str, ...]:
+    """The skeleton keypoint names, in order (``skeleton.yaml`` of the configs folder, read once
+    per process)."""
+    return tuple(configio.load(_SkeletonFile, sample_configs_dir() / "skeleton.yaml").keypoints)
 
 
-SKELETON: tuple[str, ...] = _load_skeleton()
+def __getattr__(name: str) -> Any:
+    """``SKELETON``: :func:`skeleton`, read when first asked for, not at import."""
+    if name == "SKELETON":
+        return skeleton()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 class Layout(Strict):
     """A model's keypoints in output order (``keypoints [K]``), ``auxiliary`` trailing points the
-    model emits that are not keypoints (dropped), and the map onto :data:`SKELETON`.
+    model emits that are not keypoints (dropped), and the map onto :func:`skeleton`.
     ``by_count: false`` keeps a layout from being guessed from a model's keypoint count alone
     (:func:`layout_for_count`): a card must name it."""
 
@@ -62,10 +68,11 @@ class Layout(Strict):
         if len(set(self.keypoints)) != len(self.keypoints):
             dup = next(k for k in self.keypoints if self.keypoints.count(k) > 1)
             raise Invalid(("keypoints", self.keypoints.index(dup)), f"{dup!r} is listed twice")
+        names = skeleton()
         for name, src in self.skeleton.items():
-            if name not in SKELETON:
+            if name not in names:
                 raise Invalid(("skeleton", name), f"{name!r} is not a skeleton name; the names "
-                              f"are {', '.join(SKELETON)}")
+                              f"are {', '.join(names)}")
             parts = [src] if isinstance(src, str) else (src or [])
             if isinstance(src, list) and not src:
                 raise Invalid(("skeleton", name), "an empty list; write null for an absent point")
@@ -73,7 +80,7 @@ class Layout(Strict):
                 if p not in self.keypoints:
                     raise Invalid(("skeleton", name), f"{p!r} is not one of this layout's "
                                   "keypoints")
-        missing = [n for n in SKELETON if n not in self.skeleton]
+        missing = [n for n in names if n not in self.skeleton]
         if missing:
             raise Invalid(("skeleton",), f"no entry for {', '.join(missing)} (write null for a "
                           "point the model does not have)")
@@ -106,14 +113,14 @@ class Layout(Strict):
 
 
 @cache
-def _gather_cached(keypoints: tuple[str, ...], skeleton: tuple
+def _gather_cached(keypoints: tuple[str, ...], mapping: tuple
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """For each skeleton point, its source indices in the model's layout ``idx [18,m]``, their
     weights ``weight [18,m]`` (1/n for n sources, 0 for padding) and ``absent [18]`` bool."""
     pos = {k: i for i, k in enumerate(keypoints)}
-    src = dict(skeleton)
+    src = dict(mapping)
     parts = [[] if src[n] is None else [pos[p] for p in ([src[n]] if isinstance(src[n], str)
-                                                          else src[n])] for n in SKELETON]
+                                                          else src[n])] for n in skeleton()]
     m = max(len(p) for p in parts)
     idx = np.array([p + [p[0] if p else 0] * (m - len(p)) for p in parts], dtype=np.intp)
     weight = np.array([[1.0 / len(p)] * len(p) + [0.0] * (m - len(p)) if p else [0.0] * m
@@ -127,7 +134,7 @@ def _gather(layout: Layout) -> tuple[np.ndarray, np.ndarray]:
 
 
 def layouts_dir() -> Path:
-    return configs_dir() / "layouts"
+    return sample_configs_dir() / "layouts"
 
 
 def load_layout(name_or_path: str | Path) -> Layout:

@@ -375,13 +375,13 @@ def build_track(frames_results: Sequence[Sequence[PersonPose]], t: Sequence[floa
                 source: str = "", model: str = "", camera: str | None = None,
                 image_size: tuple[int, int] | None = None) -> tuple[Track2D, TrackReport]:
     """One swimmer's Track2D from per-frame lists of detections (``frames_results[i]`` the
-    people of frame i at time ``t[i]`` s). ``names`` default to ``vision.keypoints.SKELETON``,
+    people of frame i at time ``t[i]`` s). ``names`` default to ``vision.keypoints.skeleton()``,
     ``config`` to ``sample_configs/tracking.yaml``. Returns the track and a report of what was
     done (gaps filled, swaps repaired, ...)."""
     if names is None:
-        from vision.keypoints import SKELETON
+        from vision.keypoints import skeleton
 
-        names = SKELETON
+        names = skeleton()
     t = np.asarray(t, dtype=float)
     if len(t) != len(frames_results):
         raise VisionError(f"build_track: {len(frames_results)} frames of detections but "

@@ -63,7 +63,7 @@ from onnx import TensorProto, helper, numpy_helper
 
 from common.errors import StrokelabError
 from common.files import atomic_path, atomic_write_text
-from vision.keypoints import SKELETON
+from vision.keypoints import skeleton
 from vision.markers import MarkerPalette, default_palette_path, load_palette
 from vision.pose.adapters.base import format_presets
 
@@ -177,13 +177,13 @@ def marker_pose_model(palette: MarkerPalette, input_size: tuple[int, int] = INPU
     e = palette.rgb.astype(float) - w  # [18,3] marker colour - water
     norm = np.linalg.norm(e, axis=1)  # [18] |e_k|
     if (norm < 1.0).any():
-        bad = [SKELETON[i] for i in np.flatnonzero(norm < 1.0)]
+        bad = [skeleton()[i] for i in np.flatnonzero(norm < 1.0)]
         raise ValueError(f"the marker colour of {', '.join(bad)} is the water colour itself")
     sep = fog_line_separation(palette, water_rgb, fog_min)
     if sep < match_rgb + 5.0:
         log.warning("marker palette: two markers' fog lines come within %.0f RGB units (the "
                     "model takes pixels within %.0f of a line as that marker's)", sep, match_rgb)
-    K = len(SKELETON)
+    K = len(skeleton())
     mean, std = np.asarray(preset.mean, float), np.asarray(preset.std, float)
     unit = e / norm[:, None]  # [18,3] unit vectors along the fog lines
     g = _Graph()

@@ -1,6 +1,12 @@
 """Small ONNX pose models built with onnx.helper, for benchmarks and end-to-end tests: real
 heatmap-format models (the HRNet layout) whose output needs no training.
 
+Why it ships in the package rather than under tests/: ``bench/track.py`` (not a test) measures
+the tracking pipeline's own cost per frame with it, and tests in two packages
+(``tests/vision``, ``tests/app``) feed it to ``load_model`` and ``strokelab track``; one copy
+serves all three. It needs only onnx, which the marker model already requires, and nothing in
+the library or the app calls it.
+
 The brightness model turns the image into one map, the same for every keypoint: the sigmoid of
 ``gain * (sum of channels averaged over a 5x5 window) + bias``, sampled at ``stride``. Window
 (i, j) is centred on input pixel (stride i, stride j), the heatmap convention the adapter

@@ -24,7 +24,7 @@ import numpy as np
 
 from vision.camera import Camera
 from vision.errors import VisionError
-from vision.keypoints import SKELETON
+from vision.keypoints import skeleton
 from vision.pool import PoolConfig
 from vision.render import optics
 from vision.render.config import RenderConfig
@@ -189,11 +189,12 @@ class Renderer:
         self.motion, self.pool, self.cfg = motion, pool, cfg
         self.pull_m = float(markers.pull_m) if markers is not None else DEFAULT_PULL_M
         self.radius_m = float(markers.radius_m) if markers is not None else DEFAULT_RADIUS_M
-        missing = [n for n in SKELETON if n not in motion.keypoint_names]
+        names = skeleton()
+        missing = [n for n in names if n not in motion.keypoint_names]
         if missing:
             raise VisionError(f"the motion has no keypoints {', '.join(missing)}; a strokelab "
                               f"trajectory records all 18 skeleton names")
-        self._kp_index = np.array([motion.keypoint_names.index(n) for n in SKELETON])
+        self._kp_index = np.array([motion.keypoint_names.index(n) for n in names])
         if self.camera.medium == "air":
             self.camera._eye_above_water()  # a clear error for an air camera under water
         elif self.camera.position_m[2] >= 0:
@@ -222,8 +223,8 @@ class Renderer:
         if markers is not None:  # 18 spheres, their faces counted from the first one's start
             sv, sf, _ = _icosphere(float(markers.radius_m))
             self._sphere = sv
-            self._marker_faces = np.concatenate([sf + k * len(sv) for k in range(len(SKELETON))])
-            rgb = np.repeat(np.array([markers.colors_rgb[n] for n in SKELETON], float) / 255.0,
+            self._marker_faces = np.concatenate([sf + k * len(sv) for k in range(len(names))])
+            rgb = np.repeat(np.array([markers.colors_rgb[n] for n in names], float) / 255.0,
                             len(sv), axis=0)
             self._marker_rgba = np.concatenate([rgb, np.ones((len(rgb), 1))], axis=1).astype(
                 np.float32)
