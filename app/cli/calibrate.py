@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 
 from app.cli.options import JsonOpt
-from app.cli.output import emit
+from app.cli.output import emit, fmt
 from common.errors import StrokelabError
 from common.files import check_writable
 
@@ -25,6 +25,11 @@ class MediumOpt(StrEnum):
 
 def _check_out(out: Path) -> None:
     check_writable(out, suffix=".toml", example="cam.toml")
+
+
+def _px(value: float | None, undefined: str) -> str:
+    text = fmt(value, ".2f", "")
+    return f"{text} px" if text else undefined
 
 
 def _save(out: Path, cams: list) -> None:
@@ -79,25 +84,32 @@ def pool(
     out: Annotated[Path, typer.Option("--out", help="Camera file to write (may be --camera).")],
     name: Annotated[str | None, typer.Option(
         "--name", help="Which camera of the file [default: its only one].")] = None,
+    config: Annotated[Path | None, typer.Option(
+        "--config", help="PnP settings [default: sample_configs/calibration.yaml].")] = None,
     as_json: JsonOpt = False,
 ) -> None:
     """The camera's pose in the pool frame from at least 4 landmarks seen in its image."""
     from vision.calibration import calibrate_pool, load_landmarks
+    from vision.calibration.pool import load_pnp_settings
     from vision.camera import load_camera, load_cameras
 
     _check_out(out)
+    pnp = load_pnp_settings(config)
     cam = load_camera(camera, name)
-    r = calibrate_pool(cam, load_landmarks(points))
+    r = calibrate_pool(cam, load_landmarks(points), pnp)
     cams = [r.camera if c.name == cam.name else c for c in load_cameras(camera)]
     _save(out, cams)
     def lines(s) -> str:
         x, y, z = s["camera_position_m"]
+        left_out = s["landmarks_left_out"]
+        refracted = " (refracted fit)" if r.refracted else ""
         return "\n".join([
-            f"{cam.name}: RMS {s['rms_px']:.2f} px over {len(r.errors_px) - len(r.outliers)} "
-            f"landmarks; camera at x {x:.3f} m, y {y:+.3f} m, z {z:+.3f} m"
-            + (" (refracted fit)" if r.refracted else ""),
-            *(f"  {n}: {e:.2f} px" + (" (left out)" if n in r.outliers else "")
+            f"{cam.name}: RMS {s['rms_px']:.2f} px over the {s['landmarks_used']} landmarks "
+            f"used, {_px(s['rms_all_px'], 'undefined (one lies behind the camera)')} over all "
+            f"{len(r.errors_px)}; camera at x {x:.3f} m, y {y:+.3f} m, z {z:+.3f} m{refracted}",
+            *(f"  {n}: {_px(e, 'behind the camera')}" + (" (left out)" if n in r.outliers else "")
               for n, e in r.errors_px.items()),
+            *([f"  left out: {', '.join(left_out)}"] if left_out else []),
             f"wrote {out}"])
 
     emit(r.summary(), None, as_json, lines)
