@@ -25,13 +25,24 @@ def _autocorrelation(x: np.ndarray, max_lag: int) -> np.ndarray:
     return out
 
 
+def human_cycle_range_s() -> tuple[float, float]:
+    """The human range of a stroke cycle (s): ``cycle_range_s`` of ``sample_configs/swim.yaml``,
+    the same range the simulation accepts."""
+    from sim.swim import SwimSettings
+
+    lo, hi = SwimSettings.load().cycle_range_s
+    return float(lo), float(hi)
+
+
 def stroke_period(t: np.ndarray, points: np.ndarray, names: tuple[str, ...] | list[str],
-                  range_s: tuple[float, float] = (0.6, 4.0)) -> float:
+                  range_s: tuple[float, float] | None = None) -> float:
     """The stroke period (s) from swimmer-frame points [T,K,2] at uniform-ish times ``t`` [T]:
-    the first strong peak, within ``range_s``, of the autocorrelation of each hand's position
+    the first strong peak, within ``range_s`` (default :func:`human_cycle_range_s`), of the
+    autocorrelation of each hand's position
     ahead of its shoulder (the two hands' autocorrelations averaged: in alternating strokes
     they run half a cycle apart, each with the full period), refined by a parabola."""
     names = tuple(names)
+    range_s = range_s or human_cycle_range_s()
     t = np.asarray(t, dtype=float)
     dt = float(np.median(np.diff(t)))
     lo, hi = (int(np.floor(r / dt)) for r in range_s)
