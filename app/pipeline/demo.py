@@ -16,6 +16,8 @@ removes what it wrote (and its folder, if it made it).
 from __future__ import annotations
 
 import contextlib
+import fcntl
+import os
 import shutil
 import time
 from collections.abc import Iterator
@@ -61,7 +63,13 @@ def _all_or_nothing(out_dir: Path) -> Iterator[list[Path]]:
         raise StrokelabError(f"--out {out_dir}: cannot create the folder ({e.strerror or e})"
                              ) from None
     written: list[Path] = []
+    lock = os.open(out_dir, os.O_RDONLY)
     try:
+        try:  # one demo at a time in a folder: another's cleanup would take this one's files
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise StrokelabError(f"--out {out_dir}: another strokelab demo is writing there; "
+                                 "wait for it to finish or choose another folder") from None
         check_writable(out_dir / "front_crawl.npz", flag="--out")
         yield written
     except BaseException:
@@ -70,6 +78,8 @@ def _all_or_nothing(out_dir: Path) -> Iterator[list[Path]]:
         if made:
             shutil.rmtree(out_dir, ignore_errors=True)
         raise
+    finally:
+        os.close(lock)  # releases the lock
 
 
 def run_demo(out_dir: Path, distance_m: float = 15.0, size: tuple[int, int] = (1280, 720),

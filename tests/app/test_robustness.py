@@ -116,6 +116,24 @@ def test_a_demo_that_fails_midway_removes_what_it_wrote(tmp_path, monkeypatch):
     assert [p.name for p in kept.iterdir()] == ["notes.txt"]  # the user's folder stays
 
 
+def test_two_demos_into_one_folder_at_once_are_refused(tmp_path):
+    import fcntl
+
+    from app.pipeline.demo import run_demo
+    from common.errors import StrokelabError
+
+    out = tmp_path / "demo"
+    out.mkdir()
+    held = os.open(out, os.O_RDONLY)  # as a running demo holds it
+    try:
+        fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        with pytest.raises(StrokelabError, match="another strokelab demo is writing there"):
+            run_demo(out, distance_m=4.0, size=(320, 180))
+    finally:
+        os.close(held)
+    assert list(out.iterdir()) == []
+
+
 def _children(pid: int) -> set[int]:
     """Pids of the live child processes of ``pid`` (from /proc)."""
     kids = set()
