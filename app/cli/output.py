@@ -15,20 +15,10 @@ from typing import Any, TypeVar
 
 import typer
 
+from common.jsonsafe import json_safe
 from common.progress import Progress
 
 T = TypeVar("T")
-
-
-def json_safe(value: Any) -> Any:
-    """``value`` with every non-finite float (in lists and dicts too) replaced by None."""
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, Mapping):
-        return {k: json_safe(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [json_safe(v) for v in value]
-    return value
 
 
 def emit(summary: Mapping[str, Any], keys: Iterable[str] | None, as_json: bool,
