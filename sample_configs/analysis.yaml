@@ -15,7 +15,10 @@
 #             the full circle every cycle, so any range has a cut: put it where the limb spends
 #             least time. Differences are always wrapped to (-180, 180], and a time series is
 #             unwrapped, so no angle ever jumps by 360.
-#   tolerance_deg how far from the reference an angle may be before it counts as a departure.
+#   tolerance_deg how far from the reference an angle may be before it counts as a departure;
+#   label, words: how a coach reads it: "Left elbow 38 deg straighter than the reference",
+#             `positive` for an observed angle above the reference's, `negative` below;
+#             by_magnitude: compare sizes, whichever the sign (an elbow bent either way is bent).
 # Names: `l_` and `r_` angles use the swimmer's own left and right keypoints; nothing is
 # swapped by the view.
 fault:
@@ -34,13 +37,18 @@ angles:
     body: true
     range_deg: [-90, 270]
     tolerance_deg: 20
+    label: Left shoulder
+    words: {positive: further forward, negative: further back}
   r_shoulder:
+    arm: r  # cut into phases by the right arm's own events
     from: [[l_shoulder, r_shoulder], [l_hip, r_hip]]
     to: [r_shoulder, r_elbow]
     sign: 1
     body: true
     range_deg: [-90, 270]
     tolerance_deg: 20
+    label: Right shoulder
+    words: {positive: further forward, negative: further back}
   l_elbow:  # bend: 0 straight; positive the way anatomical flexion bends it in the body's
     # sagittal plane (arm at the side: forearm to the chest side; arm overhead: toward the
     # back). A high-elbow catch, the humerus turned inward, bends it the other way as seen
@@ -51,13 +59,20 @@ angles:
     body: true
     range_deg: [-180, 180]
     tolerance_deg: 20
+    label: Left elbow
+    words: {positive: more bent, negative: straighter}
+    by_magnitude: true
   r_elbow:
+    arm: r  # cut into phases by the right arm's own events
     from: [r_shoulder, r_elbow]
     to: [r_elbow, r_wrist]
     sign: 1
     body: true
     range_deg: [-180, 180]
     tolerance_deg: 20
+    label: Right elbow
+    words: {positive: more bent, negative: straighter}
+    by_magnitude: true
   l_hip:  # flexion: 0 thigh in line with the trunk, positive thigh toward the chest side
     from: [[l_shoulder, r_shoulder], [l_hip, r_hip]]
     to: [l_hip, l_knee]
@@ -65,6 +80,8 @@ angles:
     body: true
     range_deg: [-180, 180]
     tolerance_deg: 15
+    label: Left hip
+    words: {positive: more flexed, negative: more extended}
   r_hip:
     from: [[l_shoulder, r_shoulder], [l_hip, r_hip]]
     to: [r_hip, r_knee]
@@ -72,6 +89,8 @@ angles:
     body: true
     range_deg: [-180, 180]
     tolerance_deg: 15
+    label: Right hip
+    words: {positive: more flexed, negative: more extended}
   l_knee:  # flexion: 0 straight, positive heel toward the back of the thigh
     from: [l_hip, l_knee]
     to: [l_knee, l_ankle]
@@ -79,6 +98,8 @@ angles:
     body: true
     range_deg: [-180, 180]
     tolerance_deg: 15
+    label: Left knee
+    words: {positive: more bent, negative: straighter}
   r_knee:
     from: [r_hip, r_knee]
     to: [r_knee, r_ankle]
@@ -86,6 +107,8 @@ angles:
     body: true
     range_deg: [-180, 180]
     tolerance_deg: 15
+    label: Right knee
+    words: {positive: more bent, negative: straighter}
   l_ankle:  # plantarflexion: 0 foot at right angles to the shank, positive toes pointed
     from: [l_knee, l_ankle]
     to: [l_ankle, l_toe]
@@ -94,6 +117,8 @@ angles:
     offset_deg: 90
     range_deg: [-180, 180]
     tolerance_deg: 20
+    label: Left ankle
+    words: {positive: more pointed, negative: less pointed}
   r_ankle:
     from: [r_knee, r_ankle]
     to: [r_ankle, r_toe]
@@ -102,6 +127,8 @@ angles:
     offset_deg: 90
     range_deg: [-180, 180]
     tolerance_deg: 20
+    label: Right ankle
+    words: {positive: more pointed, negative: less pointed}
   trunk:  # incline against the water line: positive shoulders higher than hips
     from: water
     to: [[l_hip, r_hip], [l_shoulder, r_shoulder]]
@@ -109,6 +136,8 @@ angles:
     body: false
     range_deg: [-180, 180]
     tolerance_deg: 8
+    label: Trunk
+    words: {positive: more inclined (shoulders higher), negative: flatter (shoulders lower)}
   head:  # against the trunk: 0 in line, positive lifted toward the back (prone: head up)
     from: [[l_hip, r_hip], [l_shoulder, r_shoulder]]
     to: [neck, head]
@@ -116,3 +145,5 @@ angles:
     body: true
     range_deg: [-180, 180]
     tolerance_deg: 12
+    label: Head
+    words: {positive: lifted more, negative: tucked more}

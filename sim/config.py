@@ -93,6 +93,25 @@ class SwimmerConfig(Strict):
     joint_sets: dict[str, dict[str, dict[str, tuple[float, float]]]] = Field(default_factory=dict)
     control: ControlConfig
 
+    def scaled(self, height_m: float) -> SwimmerConfig:
+        """The same swimmer grown or shrunk to ``height_m``: every length (segment sizes and
+        centres, joint and keypoint positions) times f = height_m / height, the mass times
+        f^3 (the same densities, so the same buoyancy per volume and the same float)."""
+        f = height_m / self.height_m
+        d = self.model_dump()
+        for seg in d["segments"].values():
+            seg["size_m"] = [v * f for v in seg["size_m"]]
+            seg["center_m"] = [v * f for v in seg["center_m"]]
+            if seg["joint_m"] is not None:
+                seg["joint_m"] = [v * f for v in seg["joint_m"]]
+        for kp in d["keypoints"].values():
+            kp["pos_m"] = [v * f for v in kp["pos_m"]]
+        d["height_m"] = height_m
+        d["mass_kg"] = self.mass_kg * f ** 3
+        new = type(self).model_validate(d)
+        new.check()
+        return new
+
     def check(self) -> None:
         """Cross-field checks: references, one root, mass fractions, ordered limits."""
         roots = [n for n, s in self.segments.items() if s.parent is None]

@@ -31,6 +31,14 @@ class KeyPoseConfig(Strict):
     targets: dict[str, float]
 
 
+class AnalysisPhaseConfig(Strict):
+    """A phase of the comparison: it starts at a kinematic event of the arm (the vocabulary is
+    the analysis' event detector's, app/analysis/events.py; sim only carries it)."""
+
+    name: str = Field(min_length=1)
+    starts: str = Field(min_length=1)
+
+
 class StyleConfig(Strict):
     """One style file."""
 
@@ -40,6 +48,7 @@ class StyleConfig(Strict):
     breathing: str
     gain_scale: dict[str, Annotated[float, Field(gt=0)]] = Field(default_factory=dict)
     key_poses: list[KeyPoseConfig] = Field(min_length=2)
+    analysis_phases: list[AnalysisPhaseConfig] = Field(default_factory=list)
 
     def check(self) -> None:
         if self.alternate and len(self.key_poses) % 2:
@@ -66,6 +75,8 @@ class Style:
     gain_scale: dict[str, float]  # per DOF, multiplies kp and kv
     breathing: str
     source: str
+    # the comparison's phases: (name, the arm event that starts it), in cycle order
+    analysis_phases: tuple[tuple[str, str], ...] = ()
 
     @property
     def n_poses(self) -> int:
@@ -137,4 +148,5 @@ def load_style(name_or_path: str | Path, body: Body,
         name=path.stem, orientation=cfg.orientation,
         cycle_duration_s=cycle_duration_s or cfg.cycle_duration_s,
         phases=tuple(p.phase for p in cfg.key_poses), targets=tuple(per_pose),
-        gain_scale=gains, breathing=cfg.breathing, source=str(path))
+        gain_scale=gains, breathing=cfg.breathing, source=str(path),
+        analysis_phases=tuple((p.name, p.starts) for p in cfg.analysis_phases))

@@ -124,6 +124,7 @@ class SwimConfig(BaseModel):
     swimmer: Path | None = None
     water: Path | None = None
     settings: Path | None = None
+    height_m: Annotated[float, Field(ge=1.0, le=2.4)] | None = None  # the body scaled to it
 
     @model_validator(mode="after")
     def _one_goal(self) -> SwimConfig:
@@ -209,6 +210,8 @@ def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory
     ``metadata["summary"]`` (with ``stop_reason`` and ``stop_detail``). Reports stage
     ``"swim"`` in simulated seconds (:mod:`common.progress`), up to the time limit."""
     swimmer_cfg = SwimmerConfig.load(config.swimmer)
+    if config.height_m is not None:
+        swimmer_cfg = swimmer_cfg.scaled(config.height_m)
     water_cfg = configio.override(WaterConfig.load(config.water), "--voxels",
                                   voxels_per_axis=config.voxels_per_axis)
     water_cfg = configio.override(water_cfg, "--fluid", fluid_model=config.fluid_model)

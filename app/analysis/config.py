@@ -15,6 +15,11 @@ Point = str | list[str]  # a keypoint name, or names whose mean is the point
 Direction = tuple[Point, Point]  # [tail, head]
 
 
+class Words(Strict):
+    positive: str = Field(min_length=1)
+    negative: str = Field(min_length=1)
+
+
 class AngleDef(Strict):
     """One angle: the signed rotation from ``from_`` to ``to`` (see analysis.yaml)."""
 
@@ -25,6 +30,10 @@ class AngleDef(Strict):
     offset_deg: float = 0.0
     range_deg: tuple[float, float]
     tolerance_deg: Annotated[float, Field(gt=0, le=180)]
+    label: str = Field(min_length=1)
+    words: Words
+    by_magnitude: bool = False
+    arm: Literal["l", "r"] = "l"
 
     def check(self) -> None:
         lo, hi = self.range_deg

@@ -15,18 +15,13 @@ removes what it wrote (and its folder, if it made it).
 
 from __future__ import annotations
 
-import contextlib
-import fcntl
-import os
-import shutil
 import time
-from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 
+from app.pipeline.outputs import output_folder
 from common.errors import StrokelabError
-from common.files import check_writable
 from common.paths import sample_configs_dir
 from common.progress import Progress, report
 
@@ -52,36 +47,6 @@ def track_errors(track, truth) -> dict:
             "p95_px": float(np.percentile(err, 95)) if err.size else None}
 
 
-@contextlib.contextmanager
-def _all_or_nothing(out_dir: Path) -> Iterator[list[Path]]:
-    """Make ``out_dir`` if needed; yield the list the demo adds its files to. On any failure,
-    Ctrl-C included, remove those files (and the folder, if this made it)."""
-    made = not out_dir.exists()
-    try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-    except OSError as e:
-        raise StrokelabError(f"--out {out_dir}: cannot create the folder ({e.strerror or e})"
-                             ) from None
-    written: list[Path] = []
-    lock = os.open(out_dir, os.O_RDONLY)
-    try:
-        try:  # one demo at a time in a folder: another's cleanup would take this one's files
-            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            raise StrokelabError(f"--out {out_dir}: another strokelab demo is writing there; "
-                                 "wait for it to finish or choose another folder") from None
-        check_writable(out_dir / "front_crawl.npz", flag="--out")
-        yield written
-    except BaseException:
-        for path in written:
-            path.unlink(missing_ok=True)
-        if made:
-            shutil.rmtree(out_dir, ignore_errors=True)
-        raise
-    finally:
-        os.close(lock)  # releases the lock
-
-
 def run_demo(out_dir: Path, distance_m: float = 15.0, size: tuple[int, int] = (1280, 720),
              fps: float = 30.0, progress: Progress | None = None) -> dict:
     """Run the five steps into ``out_dir``; the summary (SUMMARY_KEYS). Reports the stages of
@@ -97,7 +62,7 @@ def run_demo(out_dir: Path, distance_m: float = 15.0, size: tuple[int, int] = (1
     camera_file = sample_configs_dir() / "cameras" / "side_window.toml"
     video_camera(camera_file, size=size)  # a bad --size fails here, before the swim
     config = SwimConfig(style="front_crawl", distance_m=distance_m)
-    with _all_or_nothing(out_dir) as written:
+    with output_folder(out_dir, "demo") as written:
         traj = out_dir / "front_crawl.npz"
         video = out_dir / "front_crawl_side_window.mp4"
         tracks = out_dir / "front_crawl_side_window.tracks.json"

@@ -37,6 +37,14 @@ cycle_duration_s: 1.3
 alternate: true
 breathing: backstroke_every_2nd
 gain_scale: {shoulder: 0.4}
+# The comparison's phases (app/analysis, docs/analysis.md): each starts at a kinematic event of
+# the arm; the four arm phases of Chollet, Seifert & Carter (2008): entry and catch, pull, push,
+# recovery, as in front crawl.
+analysis_phases:
+  - {name: entry, starts: entry}
+  - {name: pull, starts: sweep_start}
+  - {name: push, starts: under_shoulder}
+  - {name: recovery, starts: exit}
 key_poses:
   - phase: entry
     targets: {l_shoulder_flexion: 180, l_shoulder_abduction: 10, l_elbow_flexion: 0,

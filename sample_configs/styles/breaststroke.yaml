@@ -36,6 +36,12 @@ cycle_duration_s: 1.5
 alternate: false
 breathing: breaststroke_every_stroke
 gain_scale: {}
+# The comparison's phases (app/analysis, docs/analysis.md): each starts at a kinematic event of
+# the arms: the propulsive sweep (out and in, from the hands' most forward point) and the
+# recovery with the glide (from their most backward point; Seifert & Chollet 2005).
+analysis_phases:
+  - {name: pull, starts: sweep_start}
+  - {name: recovery, starts: sweep_end}
 key_poses:
   - phase: outsweep  # arms: palm-led outsweep; legs: closing/streamlining after the kick
     targets: {shoulder_flexion: 120, shoulder_abduction: 70, shoulder_rotation: -90, wrist_pronation: -80, hip_flexion: 0, knee_flexion: 0, hip_abduction: 20, hip_rotation: 0, ankle_plantarflexion: -20}

@@ -36,6 +36,14 @@ cycle_duration_s: 1.25          # 48 strokes/min; elite 50-60, human range 1.2-1
 alternate: false
 breathing: butterfly_every_stroke
 gain_scale: {shoulder: 0.5}
+# The comparison's phases (app/analysis, docs/analysis.md): each starts at a kinematic event of
+# the arms; the four arm phases of Chollet et al. (2006) butterfly coordination: entry and catch,
+# pull, push, recovery.
+analysis_phases:
+  - {name: entry, starts: entry}
+  - {name: pull, starts: sweep_start}
+  - {name: push, starts: under_shoulder}
+  - {name: recovery, starts: exit}
 key_poses:
   # arms streamlined forward after the entry; legs at the top of the upbeat
   - phase: entry

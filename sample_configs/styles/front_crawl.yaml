@@ -19,6 +19,16 @@ cycle_duration_s: 1.3
 alternate: true
 breathing: crawl_every_2nd
 gain_scale: {shoulder: 0.4, elbow: 0.5, waist: 1.0}
+# The comparison's phases (app/analysis, docs/analysis.md): each starts at a kinematic event of
+# the arm, found on the observed and the reference keypoints alike. The four arm phases of
+# Chollet, Chalies & Chatard (2000) Int J Sports Med 21:54 (index of coordination): entry and
+# catch (entry to the start of the backward sweep), pull (to the hand under the shoulder), push
+# (to the hand's exit), recovery (to the next entry).
+analysis_phases:
+  - {name: entry, starts: entry}
+  - {name: pull, starts: sweep_start}
+  - {name: push, starts: under_shoulder}
+  - {name: recovery, starts: exit}
 key_poses:
   - phase: entry
     targets: {l_shoulder_flexion: 170, l_shoulder_abduction: 5, l_elbow_flexion: 5, waist_rotation: -30, l_hip_flexion: 8, l_knee_flexion: 5, l_ankle_plantarflexion: 70}
