@@ -45,6 +45,7 @@ def _root(version: bool = typer.Option(False, "--version", callback=_version, is
 
 
 def _register() -> None:
+    from app.cli.analyze import analyze
     from app.cli.calibrate import calibrate_app
     from app.cli.demo import demo
     from app.cli.render import render
@@ -57,6 +58,7 @@ def _register() -> None:
     app.add_typer(calibrate_app, name="calibrate")
     app.command()(track)
     app.command()(render)
+    app.command()(analyze)
     app.command()(demo)
 
 
