@@ -8,9 +8,13 @@
   below them: the cycle, each arm's phase and key angles observed against reference;
 - :func:`overlay_video`: the observed video with the reference skeleton as a translucent
   ghost and the observed skeleton over it, each joint coloured by the error of the angle at
-  it (green within its tolerance, amber up to twice, red beyond).
+  it (green within its tolerance, amber up to twice, red beyond);
+- :func:`render_skeleton_video`: without a calibrated camera, the reference as its skeleton
+  (placed in the image plane) on plain water, in place of ``reference.mp4``;
+- :func:`key_frames`: JPEGs of the observed and reference frames at the faults' key frames,
+  for the HTML report.
 
-All three write browser-playable H.264 yuv420p through :class:`vision.video.Mp4Writer` at the
+The videos all write browser-playable H.264 yuv420p through :class:`vision.video.Mp4Writer` at the
 observed video's frame rate, one frame per row of the :class:`~app.report.frames.FrameTable`;
 the file appears whole or not at all (an error, Ctrl-C or SIGTERM mid-way leaves nothing, and
 ends the ffmpeg child and the decoding threads). Input that does not fit (a video whose frame
@@ -492,3 +496,80 @@ def overlay_video(observed: Path, frames: FrameTable, out: Path,
             video.write(img)
             report(progress, "overlay", i + 1, T)
     return out
+
+
+# --------------------------------------------------------------------------------------------
+# Without a calibrated camera: the reference as a skeleton; key frames for the HTML report
+# --------------------------------------------------------------------------------------------
+
+#: The skeleton-only reference video's background (BGR): pool water.
+SKELETON_BACKGROUND = (200, 170, 120)
+
+
+def render_skeleton_video(frames: FrameTable, observed: Path, out: Path,
+                          progress: Progress | None = None) -> Path:
+    """The reference without a camera to render it through (an uncalibrated comparison): its
+    skeleton as placed in the image (``frames.ref_px``, the image-plane fit) drawn on plain
+    water, at the observed video's size and fps, one frame per row of ``frames``. Takes the
+    place of :func:`render_reference_video` beside the observed video in the side-by-side.
+    Returns ``out``; progress stage ``"reference video"``."""
+    from vision.video import Mp4Writer
+
+    out = _output(out)
+    _check_table(frames)
+    info = _video_info(observed, "observed")
+    _check_video_fits(info, frames, "observed")
+    w, h = info.size
+    sizes = draw.Sizes.for_height(h)
+    bones = draw.bone_index(tuple(frames.names))
+    ref = np.asarray(frames.ref_px, float)
+    white = np.empty((len(frames.names), 3), np.uint8)
+    white[:] = draw.NEUTRAL
+    background = np.empty((h, w, 3), np.uint8)
+    background[:] = SKELETON_BACKGROUND
+    T = len(frames)
+    with Mp4Writer(out, info.fps, (w, h), crf=CRF, preset=PRESET) as video:
+        report(progress, "reference video", 0, T)
+        for i in range(T):
+            img = background.copy()
+            draw.draw_skeleton(img, ref[i], bones, sizes, white)
+            video.write(img)
+            report(progress, "reference video", i + 1, T)
+    return out
+
+
+def key_frames(observed: Path, reference: Path, frame_numbers: Sequence[int], *,
+               width: int = 640, quality: int = 85) -> dict[int, tuple[bytes, bytes]]:
+    """JPEG images of the observed and the reference video at each of ``frame_numbers``
+    (0-based observed frames; the reference video's frame i is matched to observed frame i),
+    scaled to ``width`` px wide (never enlarged): {frame: (observed JPEG, reference JPEG)},
+    for the HTML report's faults. Both videos are decoded once, up to the last frame asked."""
+    wanted = sorted({int(k) for k in frame_numbers})
+    if not wanted:
+        return {}
+    infos = [_video_info(observed, "observed"), _video_info(reference, "reference")]
+    for info in infos:
+        if wanted[0] < 0 or (info.frame_count and wanted[-1] >= info.frame_count):
+            raise StrokelabError(f"key frames {wanted[0]}..{wanted[-1]}: video {info.path} "
+                                 f"has frames 0..{info.frame_count - 1}")
+    from vision.video import open_video
+
+    pictures: list[dict[int, bytes]] = []
+    for path, info in zip((observed, reference), infos, strict=True):
+        got: dict[int, bytes] = {}
+        w, h = info.size
+        size = (w, h) if w <= width else (width // 2 * 2, max(2, round(h * width / w / 2) * 2))
+        with open_video(path, prefetch=PREFETCH) as r:
+            for frame in r:
+                if frame.index in wanted:
+                    ok, buf = cv2.imencode(".jpg", _scaled(frame, size),
+                                           [cv2.IMWRITE_JPEG_QUALITY, int(quality)])
+                    if not ok:
+                        raise StrokelabError(f"{path}: frame {frame.index} does not encode "
+                                             f"as JPEG")
+                    got[frame.index] = buf.tobytes()
+                if frame.index >= wanted[-1]:
+                    break
+        pictures.append(got)
+    return {k: (pictures[0][k], pictures[1][k]) for k in wanted
+            if k in pictures[0] and k in pictures[1]}

@@ -23,8 +23,10 @@ from app.analysis.config import AnalysisConfig
 from app.report import draw
 from app.report.frames import FrameTable
 from app.report.video import (
+    key_frames,
     overlay_video,
     render_reference_video,
+    render_skeleton_video,
     side_by_side_layout,
     side_by_side_video,
 )
@@ -302,6 +304,27 @@ def test_mismatched_input_is_refused_before_any_work(footage, tmp_path):
     refused(lambda: render_reference_video(placed, camera, out, FPS, size=(481, 270)),
             "reference video: 481x270 px; H.264 in yuv420p needs an even width and height "
             "(the observed video's size is even)")
+
+
+def test_skeleton_reference_and_key_frames(footage):
+    d, observed, reference, ft, _, _ = footage
+    out = render_skeleton_video(ft, observed, d / "skeleton.mp4")
+    images = check_mp4(out, SIZE, len(ft))
+    i, k = 40, ft.names.index("l_hip")
+    x, y = np.rint(ft.ref_px[i, k]).astype(int)
+    assert np.abs(images[i][y, x].astype(int) - draw.NEUTRAL).max() < 40  # a white joint
+    assert np.abs(images[i][5, 5].astype(int) - (200, 170, 120)).max() < 6  # water
+    pairs = key_frames(observed, reference, [40, 3, 40], width=240)
+    assert set(pairs) == {3, 40}
+    obs, ref = read(observed), read(reference)
+    for k, (a, b) in pairs.items():
+        a, b = (cv2.imdecode(np.frombuffer(x, np.uint8), cv2.IMREAD_COLOR) for x in (a, b))
+        assert a.shape == b.shape == (136, 240, 3)
+        assert np.abs(a.astype(int) - cv2.resize(obs[k], (240, 136))).mean() < 4
+        assert np.abs(b.astype(int) - cv2.resize(ref[k], (240, 136))).mean() < 4
+    with pytest.raises(StrokelabError, match=r"key frames 3\.\.500: video .* has frames "
+                       r"0\.\.75"):
+        key_frames(observed, reference, [3, 500])
 
 
 @pytest.mark.parametrize("which", ["overlay", "side by side", "reference video"])
