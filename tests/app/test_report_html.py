@@ -1,0 +1,376 @@
+"""report.html and errors.csv from a Report and a FrameTable the test builds itself.
+
+The data are synthetic but consistent: a simulated front-crawl swim seen from the side is the
+reference; the "observed" swimmer is the same swim with a known fault injected (the left elbow
++35 degrees through the pull and the push) and a little noise. Cycles and phases come from the
+project's own event detector; the per-phase table, summary and faults are aggregated here the
+way the comparison defines them (circular means per cycle x phase, a fault beyond the tolerance
+in at least half the cycles). The head is declared unmeasurable from this view.
+"""
+
+from __future__ import annotations
+
+import base64
+import csv
+import dataclasses
+import html
+import io
+import re
+import shutil
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+from app.analysis.angles import (
+    circular_mean_deg,
+    circular_std_deg,
+    joint_angles,
+    sagittal_frame,
+)
+from app.analysis.config import AnalysisConfig
+from app.analysis.cycles import cycles_at, stroke_period
+from app.analysis.events import detect_events
+from app.report.frames import FrameTable
+from app.report.html import angle_label, write_html
+from app.report.plots import follows_right_arm
+from app.report.report import AngleInfo, CycleRow, Fault, PhaseRow, PhaseSummary, Report
+from app.report.tables import ERRORS_COLUMNS, write_errors_csv
+
+PHASES = ["entry", "catch", "pull", "push", "exit", "recovery"]
+# the event that starts each phase (the exit phase: the hand leaving, 8 % of a cycle)
+STARTS = [("entry", "entry"), ("sweep_start", "catch"), ("under_shoulder", "pull"),
+          ("past_hip", "push"), ("exit", "exit")]
+FAULT_JOINT, FAULT_PHASES, FAULT_DEG = "l_elbow", ("pull", "push"), 35.0
+UNMEASURABLE = "head"
+CHROMIUM = Path("/usr/bin/chromium")
+
+
+def _labels(t: np.ndarray, ev, side: str, period: float) -> list[str]:
+    marks = []
+    for event, phase in STARTS:
+        marks += [(x, phase) for x in ev[f"{side}_{event}"]]
+        if event == "exit":
+            marks += [(x + 0.08 * period, "recovery") for x in ev[f"{side}_{event}"]]
+    marks.sort()
+    times = np.array([m[0] for m in marks])
+    idx = np.searchsorted(times, t, side="right") - 1
+    return [marks[i][1] if i >= 0 else "" for i in idx]
+
+
+def _px(points_m: np.ndarray) -> np.ndarray:
+    """[T,K,2] side-view pixels of a 640 x 360 image that follows the swimmer."""
+    x = points_m[..., 0] - np.nanmean(points_m[..., 0], axis=1, keepdims=True)
+    return np.stack([320 + 140 * x, 150 - 140 * points_m[..., 2]], axis=-1)
+
+
+def _jpeg(obs: np.ndarray, ref: np.ndarray, names: tuple[str, ...], colour) -> bytes:
+    img = np.full((360, 640, 3), (235, 215, 180), np.uint8)  # pool water, BGR
+    cv2.line(img, (0, 150), (640, 150), (120, 90, 40), 2)
+    bones = [("head", "neck"), ("neck", "l_shoulder"), ("l_shoulder", "l_elbow"),
+             ("l_elbow", "l_wrist"), ("l_shoulder", "l_hip"), ("l_hip", "l_knee"),
+             ("l_knee", "l_ankle"), ("l_ankle", "l_toe"), ("r_shoulder", "r_elbow"),
+             ("r_elbow", "r_wrist"), ("r_hip", "r_knee"), ("r_knee", "r_ankle")]
+    for pts, c in ((ref, (0, 94, 213)), (obs, colour)):
+        for a, b in bones:
+            pa, pb = pts[names.index(a)], pts[names.index(b)]
+            cv2.line(img, tuple(int(v) for v in pa), tuple(int(v) for v in pb), c, 4,
+                     cv2.LINE_AA)
+    ok, buf = cv2.imencode(".jpg", img, [cv2.IMWRITE_JPEG_QUALITY, 80])
+    assert ok
+    return buf.tobytes()
+
+
+def build(seconds: float = 14.0, seed: int = 0):
+    from sim import SwimConfig, simulate
+
+    tr = simulate(SwimConfig(style="front_crawl", seconds=seconds))
+    names = tuple(tr.keypoint_names)
+    pts = sagittal_frame(tr.keypoints, names)
+    cfg = AnalysisConfig.load()
+    reference = joint_angles(pts, names, cfg)
+    period = stroke_period(tr.t, pts, names)
+    ev = detect_events(tr.t, pts, names, period, height=tr.keypoints[..., 2])
+    cyc = cycles_at(ev["l_entry"], "l_entry", period)
+    t = np.asarray(tr.t, float)
+    T = len(t)
+    cycle = cyc.index(t)
+    left = [p if c >= 0 else "" for p, c in zip(_labels(t, ev, "l", period), cycle, strict=True)]
+    right = [p if c >= 0 else "" for p, c in zip(_labels(t, ev, "r", period), cycle,
+                                                 strict=True)]
+    rng = np.random.default_rng(seed)
+    observed = {k: v + rng.normal(0, 2.0, T) for k, v in reference.items()}
+    faulty = np.array([p in FAULT_PHASES for p in left])
+    observed[FAULT_JOINT] = observed[FAULT_JOINT] + FAULT_DEG * faulty
+    px = _px(tr.keypoints)
+    score = np.full((T, len(names)), 0.9)
+    frames = FrameTable(
+        frame=np.arange(T), t=t, cycle=cycle, phase=left,
+        phase_fraction=np.where(cycle >= 0, 0.5, np.nan), r_phase=right,
+        r_phase_fraction=np.where(cycle >= 0, 0.5, np.nan), ref_t=t.copy(),
+        ref_frame=np.arange(T), observed=observed, reference=dict(reference), names=names,
+        obs_px=px, ref_px=px.copy(), obs_score=score)
+
+    angles = {n: AngleInfo(a.tolerance_deg, n != UNMEASURABLE, 72.0 if n == UNMEASURABLE else 8.0)
+              for n, a in cfg.angles.items()}
+    table, summary, faults = [], [], []
+    for name in angles:
+        labels = right if follows_right_arm(name) else left
+        lab = np.array(labels)
+        err = frames.error(name)
+        for p in PHASES:
+            per = []
+            for c in range(cyc.count):
+                m = (cycle == c) & (lab == p)
+                if not m.any():
+                    continue
+                row = PhaseRow(c, p, name, circular_mean_deg(observed[name][m]),
+                               circular_mean_deg(reference[name][m]),
+                               circular_mean_deg(err[m]), int(m.sum()), 0.9)
+                table.append(row)
+                per.append(row)
+            if not per:
+                continue
+            diffs = np.array([r.diff_deg for r in per])
+            flagged = int((np.abs(diffs) > angles[name].tolerance_deg).sum())
+            s = PhaseSummary(p, name, circular_mean_deg(np.array([r.observed_deg for r in per])),
+                             circular_std_deg(np.array([r.observed_deg for r in per])),
+                             circular_mean_deg(np.array([r.reference_deg for r in per])),
+                             circular_mean_deg(diffs), len(per), flagged,
+                             sum(r.frames for r in per), 0.9, angles[name].measurable)
+            summary.append(s)
+            if s.measurable and flagged >= 0.5 * len(per):
+                m = (cycle >= 0) & (lab == p)
+                k = int(np.flatnonzero(m)[np.argmax(np.abs(err[m]))])
+                word = "more bent" if s.diff_deg > 0 else "straighter"
+                faults.append(Fault(
+                    0, name, p, s.observed_mean_deg, s.reference_deg, s.diff_deg,
+                    angles[name].tolerance_deg, flagged, len(per),
+                    f"{angle_label(name)} {abs(s.diff_deg):.0f}° {word} than the reference "
+                    f"during the {p}, in {flagged} of {len(per)} cycles", k, float(t[k])))
+    faults.sort(key=lambda f: -abs(f.diff_deg) * f.cycles_flagged / f.cycles)
+    faults = [dataclasses.replace(f, rank=i + 1) for i, f in enumerate(faults)]
+    cycles = [CycleRow(i, float(a), float(b), int(np.searchsorted(t, a)),
+                       int(np.searchsorted(t, b)), 60.0 / (b - a))
+              for i, (a, b) in enumerate(zip(cyc.starts_s, cyc.ends_s, strict=True))]
+    report = Report(
+        style="front_crawl",
+        inputs={"video": {"path": "/pool/lane4_side.mp4", "sha256": "ab" * 32},
+                "tracks": None, "style": {"path": "front_crawl.yaml", "sha256": "cd" * 32},
+                "camera": {"path": "side_window.toml", "sha256": "ef" * 32,
+                           "calibrated": False},
+                "model": {"path": "marker.onnx", "sha256": "01" * 32},
+                "reference": {"path": None, "simulated": True, "cycle_s": 1.3},
+                "height_m": 1.93},
+        metrics={"frames": T, "fps": 1.0 / float(np.median(np.diff(t))),
+                 "duration_s": float(t[-1] - t[0]), "cycles": len(cycles),
+                 "stroke_rate_cpm": float(np.mean([c.rate_cpm for c in cycles])),
+                 "stroke_length_m": None, "speed_mps": None, "speed_cv": None,
+                 "kicks_per_cycle": 8.0, "symmetry": None, "breaths": 3},
+        cycles=cycles, phases=PHASES, angles=angles, table=table, summary=summary,
+        faults=faults,
+        warnings=["The camera is not calibrated: angles are measured in the image plane only, "
+                  "and stroke length and speed are not measured.",
+                  "Head: not measurable from this view (its plane is 72° from the image plane)."],
+        outputs={"json": "report.json", "errors": "errors.csv", "frames": "frames.csv"})
+    key_frames = {}
+    for f in faults:
+        k = f.key_frame
+        key_frames[k] = (_jpeg(px[k], px[k], names, (178, 114, 0)),
+                         _jpeg(px[k], px[k], names, (0, 94, 213)))
+    return report, frames, key_frames
+
+
+@pytest.fixture(scope="module")
+def data():
+    return build()
+
+
+@pytest.fixture(scope="module")
+def video(tmp_path_factory):
+    from vision.video import Mp4Writer
+
+    path = tmp_path_factory.mktemp("vid") / "side_by_side.mp4"
+    with Mp4Writer(path, 25.0, (160, 90)) as w:
+        for i in range(25):
+            img = np.zeros((90, 160, 3), np.uint8)
+            cv2.circle(img, (10 + 5 * i, 45), 8, (0, 200, 255), -1)
+            w.write(img)
+    return path
+
+
+@pytest.fixture(scope="module")
+def written(data, video, tmp_path_factory):
+    report, frames, key_frames = data
+    out = tmp_path_factory.mktemp("out")
+    shutil.copy(video, out / "side_by_side.mp4")
+    shutil.copy(video, out / "overlay.mp4")
+    t0 = time.perf_counter()
+    path = write_html(report, frames, out, key_frames=key_frames,
+                      videos={"side_by_side": out / "side_by_side.mp4",
+                              "overlay": out / "overlay.mp4"}, max_video_mb=60.0)
+    elapsed = time.perf_counter() - t0
+    return path, elapsed
+
+
+def test_the_data_are_what_the_test_says(data):
+    report, _, key_frames = data
+    assert len(report.cycles) >= 8
+    assert report.faults and report.faults[0].joint == FAULT_JOINT
+    assert {f.phase for f in report.faults if f.joint == FAULT_JOINT} == set(FAULT_PHASES)
+    assert report.faults[0].diff_deg == pytest.approx(FAULT_DEG, abs=3.0)
+    assert set(key_frames) == {f.key_frame for f in report.faults}
+
+
+def test_errors_csv_has_one_row_per_table_row(data, tmp_path):
+    report, _, _ = data
+    path = write_errors_csv(report, tmp_path / "errors.csv")
+    rows = list(csv.reader(io.StringIO(path.read_text())))
+    assert tuple(rows[0]) == ERRORS_COLUMNS
+    assert rows[0][:10] == ["cycle", "phase", "joint", "observed_deg", "reference_deg",
+                            "diff_deg", "frames", "confidence", "tolerance_deg", "flagged"]
+    body = rows[1:]
+    assert len(body) == len(report.table)
+    for r, row in zip(report.table, body, strict=True):
+        d = dict(zip(ERRORS_COLUMNS, row, strict=True))
+        assert (int(d["cycle"]), d["phase"], d["joint"]) == (r.cycle, r.phase, r.joint)
+        assert float(d["diff_deg"]) == pytest.approx(r.diff_deg, abs=0.006)
+        tol = report.angles[r.joint].tolerance_deg
+        assert float(d["tolerance_deg"]) == tol
+        if r.joint == UNMEASURABLE:
+            assert (d["flagged"], d["measurable"]) == ("", "false")
+        else:
+            assert d["flagged"] == ("true" if abs(r.diff_deg) > tol else "false")
+    assert any(d == "true" for d in (row[9] for row in body))
+    assert not list(tmp_path.glob(".*.tmp"))
+
+
+def test_errors_csv_leaves_unknown_cells_empty(data, tmp_path):
+    report, _, _ = data
+    r0 = report.table[0]
+    gap = PhaseRow(r0.cycle, r0.phase, r0.joint, None, r0.reference_deg, None, 0, 0.0)
+    text = write_errors_csv(dataclasses.replace(report, table=[gap]),
+                            tmp_path / "e.csv").read_text()
+    row = dict(zip(ERRORS_COLUMNS, text.splitlines()[1].split(","), strict=True))
+    assert row["observed_deg"] == row["diff_deg"] == row["flagged"] == ""
+    assert row["reference_deg"] != ""
+
+
+def _without_data_uris(text: str) -> str:
+    return re.sub(r"data:[\w/+.-]+;base64,[A-Za-z0-9+/=]+", "data:", text)
+
+
+def test_the_page_holds_everything_and_loads_nothing(data, written):
+    report, _, key_frames = data
+    path, _ = written
+    text = path.read_text()
+    bare = _without_data_uris(text)
+    # nothing to load from the network: no http(s) or protocol-relative src/href/url() at all
+    assert not re.search(r"""(src|href)\s*=\s*["']?\s*(https?:|//)""", bare, re.I)
+    assert not re.search(r"url\(\s*['\"]?\s*(https?:|//)", bare, re.I)
+    assert "http://" not in bare and "https://" not in bare
+    assert "<script" not in text.lower() and "@import" not in text
+    # the fault sentences, and their key frames as images
+    for f in report.faults:
+        assert html.escape(f.text) in text
+    imgs = re.findall(r'<img [^>]*src="data:image/jpeg;base64,([A-Za-z0-9+/=]+)"', text)
+    assert len(imgs) == 2 * len(report.faults)
+    for obs, _ in key_frames.values():
+        assert base64.b64encode(obs).decode() in imgs
+    # one SVG plot per measurable angle (and the stroke rate), the unmeasurable one marked
+    measurable = [n for n, a in report.angles.items() if a.measurable]
+    assert len(re.findall(r'<figure class="plotbox" id="angle-', text)) == len(measurable)
+    assert len(re.findall(r"<svg\b", text)) == len(measurable) + 1
+    for n in measurable:
+        assert f'id="angle-{n}"' in text
+    block = re.search(rf'id="angle-{UNMEASURABLE}">(.*?)</div>', text, re.S).group(1)
+    assert "not measurable from this view" in block and "<svg" not in block
+    assert text.count("not measurable from this view") >= 2  # the plot box and the table row
+    # no two elements share an id (several SVGs on one page)
+    ids = re.findall(r'\bid="([^"]+)"', text)
+    assert len(ids) == len(set(ids))
+    # the summary: uncalibrated, so no stroke length; the warnings come first
+    assert "no calibrated camera" in text
+    assert text.index('id="warnings"') < text.index('id="summary"')
+    assert text.count('src="data:video/mp4;base64,') == 2
+    assert not list(path.parent.glob(".*.tmp"))
+
+
+def test_plots_are_fast(written):
+    _, elapsed = written
+    assert elapsed < 5.0, f"report.html took {elapsed:.2f} s"
+
+
+def test_a_large_video_is_linked_not_embedded(data, video, tmp_path):
+    report, frames, key_frames = data
+    shutil.copy(video, tmp_path / "side_by_side.mp4")
+    path = write_html(report, frames, tmp_path, key_frames=key_frames,
+                      videos={"side_by_side": tmp_path / "side_by_side.mp4"}, max_video_mb=1e-4)
+    text = path.read_text()
+    assert 'src="side_by_side.mp4"' in text and "too large to embed" in text
+    assert "data:video/mp4" not in text
+
+
+def _browser():
+    if not CHROMIUM.exists():
+        pytest.skip(f"no {CHROMIUM}: install Debian's chromium (apt-get install chromium)")
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        pytest.skip("playwright is not installed (pip install playwright; no `playwright "
+                    "install`: the test drives Debian's chromium)")
+    return sync_playwright
+
+
+def test_the_page_opens_offline_in_a_headless_browser(data, written, tmp_path):
+    sync_playwright = _browser()
+    path, _ = written
+    failed, errors, blocked = [], [], []
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=str(CHROMIUM),
+                                    args=["--no-sandbox", "--disable-gpu"])
+        try:
+            page = browser.new_page(viewport={"width": 1024, "height": 1366})
+
+            def route(r):
+                if r.request.url.startswith(("file:", "data:")):
+                    r.continue_()
+                else:
+                    blocked.append(r.request.url)
+                    r.abort()
+
+            page.route("**/*", route)
+            page.on("requestfailed", lambda r: failed.append(r.url))
+            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            page.goto(path.as_uri(), wait_until="load")
+            sizes = page.eval_on_selector_all(
+                "svg.plot", "els => els.map(e => [e.getBoundingClientRect().width, "
+                            "e.getBoundingClientRect().height])")
+            imgs = page.eval_on_selector_all(
+                "img", "els => els.map(e => [e.complete, e.naturalWidth])")
+            page.wait_for_function(
+                "() => [...document.querySelectorAll('video')].every(v => v.readyState >= 1 "
+                "|| v.error)", timeout=10_000)
+            vids = page.eval_on_selector_all(
+                "video", "els => els.map(v => [v.readyState, v.error && v.error.code, "
+                         "v.videoWidth])")
+            page.screenshot(path=str(tmp_path / "report.png"), full_page=True)
+            page.set_viewport_size({"width": 768, "height": 1024})
+            page.screenshot(path=str(tmp_path / "report_portrait.png"))
+        finally:
+            browser.close()
+    shots = Path("/tmp/strokelab_report_shots")
+    shots.mkdir(exist_ok=True)
+    for f in tmp_path.glob("*.png"):
+        shutil.copy(f, shots / f.name)
+    assert not blocked, blocked
+    assert not failed, failed
+    assert not errors, errors
+    measurable = sum(a.measurable for a in data[0].angles.values())
+    assert len(sizes) == measurable + 1  # the angles and the stroke rate
+    assert all(w > 100 and h > 50 for w, h in sizes), sizes
+    assert imgs and all(ok and w > 0 for ok, w in imgs), imgs
+    assert vids and all(err is None and w == 160 for _, err, w in vids), vids
