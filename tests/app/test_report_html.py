@@ -313,7 +313,9 @@ def test_a_large_video_is_linked_not_embedded(data, video, tmp_path):
     assert "data:video/mp4" not in text
 
 
-def _browser():
+@pytest.fixture(scope="module")
+def browser():
+    """Debian's chromium driven by Playwright (no `playwright install`: it downloads)."""
     if not CHROMIUM.exists():
         pytest.skip(f"no {CHROMIUM}: install Debian's chromium (apt-get install chromium)")
     try:
@@ -321,56 +323,85 @@ def _browser():
     except ImportError:
         pytest.skip("playwright is not installed (pip install playwright; no `playwright "
                     "install`: the test drives Debian's chromium)")
-    return sync_playwright
-
-
-def test_the_page_opens_offline_in_a_headless_browser(data, written, tmp_path):
-    sync_playwright = _browser()
-    path, _ = written
-    failed, errors, blocked = [], [], []
     with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=str(CHROMIUM),
-                                    args=["--no-sandbox", "--disable-gpu"])
+        b = p.chromium.launch(executable_path=str(CHROMIUM),
+                              args=["--no-sandbox", "--disable-gpu"])
         try:
-            page = browser.new_page(viewport={"width": 1024, "height": 1366})
-
-            def route(r):
-                if r.request.url.startswith(("file:", "data:")):
-                    r.continue_()
-                else:
-                    blocked.append(r.request.url)
-                    r.abort()
-
-            page.route("**/*", route)
-            page.on("requestfailed", lambda r: failed.append(r.url))
-            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-            page.on("pageerror", lambda e: errors.append(str(e)))
-            page.goto(path.as_uri(), wait_until="load")
-            sizes = page.eval_on_selector_all(
-                "svg.plot", "els => els.map(e => [e.getBoundingClientRect().width, "
-                            "e.getBoundingClientRect().height])")
-            imgs = page.eval_on_selector_all(
-                "img", "els => els.map(e => [e.complete, e.naturalWidth])")
-            page.wait_for_function(
-                "() => [...document.querySelectorAll('video')].every(v => v.readyState >= 1 "
-                "|| v.error)", timeout=10_000)
-            vids = page.eval_on_selector_all(
-                "video", "els => els.map(v => [v.readyState, v.error && v.error.code, "
-                         "v.videoWidth])")
-            page.screenshot(path=str(tmp_path / "report.png"), full_page=True)
-            page.set_viewport_size({"width": 768, "height": 1024})
-            page.screenshot(path=str(tmp_path / "report_portrait.png"))
+            yield b
         finally:
-            browser.close()
+            b.close()
+
+
+class Offline:
+    """A page with every request that is not file: or data: aborted, and what went wrong
+    recorded: requests blocked or failed, console errors (a CSP refusal is one), page errors."""
+
+    def __init__(self, browser, path: Path, width: int = 1024, height: int = 1366):
+        self.blocked, self.failed, self.errors = [], [], []
+        self.page = browser.new_page(viewport={"width": width, "height": height})
+        self.page.route("**/*", self._route)
+        self.page.on("requestfailed", lambda r: self.failed.append(r.url))
+        self.page.on("console", lambda m: self.errors.append(m.text)
+                     if m.type == "error" else None)
+        self.page.on("pageerror", lambda e: self.errors.append(str(e)))
+        self.page.goto(path.as_uri(), wait_until="load")
+        self.page.wait_for_function(
+            "() => [...document.querySelectorAll('video')].every(v => v.readyState >= 1 "
+            "|| v.error)", timeout=10_000)
+
+    def _route(self, r):
+        if r.request.url.startswith(("file:", "data:")):
+            r.continue_()
+        else:
+            self.blocked.append(r.request.url)
+            r.abort()
+
+    def videos(self):
+        return self.page.eval_on_selector_all(
+            "video", "els => els.map(v => [v.readyState, v.error && v.error.code, v.videoWidth])")
+
+    def clean(self) -> bool:
+        return not (self.blocked or self.failed or self.errors)
+
+
+def test_the_page_opens_offline_in_a_headless_browser(data, written, browser, tmp_path):
+    path, _ = written
+    page = Offline(browser, path)
+    sizes = page.page.eval_on_selector_all(
+        "svg.plot", "els => els.map(e => [e.getBoundingClientRect().width, "
+                    "e.getBoundingClientRect().height])")
+    imgs = page.page.eval_on_selector_all("img", "els => els.map(e => [e.complete, "
+                                                 "e.naturalWidth])")
+    vids = page.videos()
+    page.page.screenshot(path=str(tmp_path / "report.png"), full_page=True)
+    page.page.set_viewport_size({"width": 768, "height": 1024})
+    page.page.screenshot(path=str(tmp_path / "report_portrait.png"))
+    page.page.close()
     shots = Path("/tmp/strokelab_report_shots")
     shots.mkdir(exist_ok=True)
     for f in tmp_path.glob("*.png"):
         shutil.copy(f, shots / f.name)
-    assert not blocked, blocked
-    assert not failed, failed
-    assert not errors, errors
+    assert page.clean(), (page.blocked, page.failed, page.errors)
     measurable = sum(a.measurable for a in data[0].angles.values())
     assert len(sizes) == measurable + 1  # the angles and the stroke rate
     assert all(w > 100 and h > 50 for w, h in sizes), sizes
     assert imgs and all(ok and w > 0 for ok, w in imgs), imgs
     assert vids and all(err is None and w == 160 for _, err, w in vids), vids
+
+
+def test_a_linked_video_plays_and_a_network_load_would_be_caught(data, video, browser,
+                                                                  tmp_path):
+    """A video over the limit plays from the file beside the page; and the check is real: the
+    same page with one image from the network is refused by the page's CSP and reported."""
+    report, frames, key_frames = data
+    shutil.copy(video, tmp_path / "side_by_side.mp4")
+    path = write_html(report, frames, tmp_path, key_frames=key_frames,
+                      videos={"side_by_side": tmp_path / "side_by_side.mp4"}, max_video_mb=1e-4)
+    page = Offline(browser, path, 768, 1024)
+    assert page.clean(), (page.blocked, page.failed, page.errors)
+    assert [w for _, err, w in page.videos() if err is None] == [160]
+    bad = tmp_path / "bad.html"
+    bad.write_text(path.read_text().replace(
+        "<main>", '<main><img src="https://example.com/pool.png">', 1))
+    page = Offline(browser, bad, 768, 1024)
+    assert any("Content Security Policy" in e for e in page.errors), page.errors
