@@ -196,9 +196,10 @@ def draw_skeleton(img: np.ndarray, px: np.ndarray, bones: np.ndarray, sizes: Siz
         if sure[k]:
             cv2.circle(img, centre, r + sizes.outline * _ONE, INK, -1, cv2.LINE_AA, SHIFT)
             cv2.circle(img, centre, r, c, -1, cv2.LINE_AA, SHIFT)
-        else:
-            cv2.circle(img, centre, r, INK, sizes.outline + 2, cv2.LINE_AA, SHIFT)
-            cv2.circle(img, centre, r, c, max(1, sizes.outline), cv2.LINE_AA, SHIFT)
+        else:  # a ring as wide as half the disc, so its colour still reads
+            ring = max(2, sizes.joint // 2)
+            cv2.circle(img, centre, r, INK, ring + 2 * sizes.outline, cv2.LINE_AA, SHIFT)
+            cv2.circle(img, centre, r, c, ring, cv2.LINE_AA, SHIFT)
 
 
 def text_size(text: str, scale: float, thickness: int = 1) -> tuple[int, int]:

@@ -287,10 +287,10 @@ class _Band:
             if np.isfinite(err):
                 cls = int(draw.error_classes(err, self.tol.get(name, np.inf)))
                 color = tuple(int(v) for v in draw.CLASS_COLORS[cls])
-                draw.put_text(img, f"{err:+.0f}°", (end + round(14 * s), self.rows[0]),
+                draw.put_text(img, f"{round(err):+d}°", (end + round(14 * s), self.rows[0]),
                               0.85 * s, color, th + 1)
-            o = f"{obs:.0f}°" if np.isfinite(obs) else "--"
-            r = f"{ref:.0f}°" if np.isfinite(ref) else "--"
+            o = f"{round(obs)}°" if np.isfinite(obs) else "--"  # round(): no "-0"
+            r = f"{round(ref)}°" if np.isfinite(ref) else "--"
             draw.put_text(img, f"{o} vs ref {r}", (x, self.rows[1] + round(10 * s)), 0.85 * s,
                           draw.NEUTRAL, th)
         return img
