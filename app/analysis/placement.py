@@ -418,8 +418,10 @@ def place(ref: Trajectory, ref_t_s: np.ndarray, track: Track2D, camera: Camera |
         r = torch.sqrt(((px - obs_t) ** 2).sum(-1) + 1e-12)
         d = settings.huber_px
         rho = torch.where(r <= d, 0.5 * r * r, d * (r - 0.5 * d))
-        w = w_t * front
-        return (w * rho).sum() / w.sum().clamp(min=1e-12)
+        # a point moved behind the camera costs as much as one 1000 px off (else a trial step
+        # that hides the swimmer behind the lens would look like a perfect fit)
+        rho = torch.where(front, rho, torch.full_like(rho, d * (1000.0 - 0.5 * d)))
+        return (w_t * rho).sum() / w_t.sum()
 
     # stage 1: the pose in space (dt held at 0); stage 2: all five
     for mask in (torch.tensor([1.0, 1, 1, 1, 0], dtype=DTYPE), torch.ones(5, dtype=DTYPE)):
@@ -435,6 +437,9 @@ def place(ref: Trajectory, ref_t_s: np.ndarray, track: Track2D, camera: Camera |
 
         opt.step(closure)
     dy, dz, dyaw, dx, dt = (theta.detach().numpy() * _SCALES).tolist()
+    if not np.isfinite([dy, dz, dyaw, dx, dt]).all():
+        raise StrokelabError(f"the placement fit through camera {camera.name!r} diverged; "
+                             "check the calibration and the track")
 
     ref_at = resample(ref, _clamp_times(ref_t + dt, ref.t), track.t)
     lane_fit = lane + dy

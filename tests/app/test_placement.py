@@ -43,24 +43,24 @@ def hips(kp: np.ndarray, names: list[str]) -> np.ndarray:
     return kp[:, [names.index("l_hip"), names.index("r_hip")]].mean(axis=1)
 
 
-def film(ref, cam, direction=1.0, noise_px=NOISE_PX, drop=DROP, seed=0):
+def film(ref, cam, direction=1.0, shift=SHIFT, yaw_deg=YAW_DEG, seed=0):
     """The reference placed by hand with the known offsets, swimming past ``cam`` toward
-    ``direction`` x, showing the reference SHIFT samples ahead of the time map (the identity):
-    (track, time map, true pool keypoints [N,K,3])."""
+    ``direction`` x, showing the reference ``shift`` samples ahead of the time map (the
+    identity): (track, time map, true pool keypoints [N,K,3])."""
     rng = np.random.default_rng(seed)
     names = list(ref.keypoint_names)
-    kp = ref.keypoints[START + SHIFT:]
+    kp = ref.keypoints[START + shift:START + shift + 300]
     n = len(kp)
     hc = hips(kp, names)
     x_path = cam.position_m[0] + direction * (hc[:, 0] - 0.5 * (hc[0, 0] + hc[-1, 0]))
-    yaw = math.radians(YAW_DEG) + (0.0 if direction > 0 else math.pi)
+    yaw = math.radians(yaw_deg) + (0.0 if direction > 0 else math.pi)
     c, s = math.cos(yaw), math.sin(yaw)
     q = kp - np.concatenate([hc[:, None, :2], np.zeros((n, 1, 1))], axis=-1)
     truth = np.stack([c * q[..., 0] - s * q[..., 1] + x_path[:, None],
                       s * q[..., 0] + c * q[..., 1] + LANE_M, q[..., 2] + DZ_M], axis=-1)
     px = cam.project(truth.reshape(-1, 3)).reshape(n, -1, 2)
-    seen = cam.in_frame(px.reshape(-1, 2)).reshape(n, -1) & (rng.random((n, len(names))) > drop)
-    px = px + rng.normal(0.0, noise_px, px.shape)
+    seen = cam.in_frame(px.reshape(-1, 2)).reshape(n, -1) & (rng.random((n, len(names))) > DROP)
+    px = px + rng.normal(0.0, NOISE_PX, px.shape)
     px[~seen] = np.nan
     scores = np.where(seen, rng.uniform(0.6, 1.0, seen.shape), 0.0)
     t = ref.t[START:START + n]
@@ -151,6 +151,23 @@ def test_the_fit_recovers_the_placement(ref, name, direction):
     # the pixels are the placed trajectory through the camera
     flat = cam.project(p.trajectory.keypoints.reshape(-1, 3)).reshape(p.pixels.shape)
     np.testing.assert_allclose(p.pixels, flat, atol=1e-9)
+
+
+@pytest.mark.parametrize(("shift", "yaw_deg"), [(1, 3.0), (15, 10.0)])
+def test_larger_offsets_and_frames_without_a_reference_time(ref, shift, yaw_deg):
+    """A time offset of 0.02 s (once made the line search hide the swimmer behind the lens),
+    0.3 s with 10 degrees; 20 frames without a reference time stay unplaced."""
+    cam = load_camera(CAMS / "side_window.toml")
+    track, ref_t, _ = film(ref, cam, -1.0, shift=shift, yaw_deg=yaw_deg)
+    ref_t[100:120] = np.nan
+    p = place(ref, ref_t, track, cam)
+    dt = float(np.median(np.diff(ref.t)))
+    assert p.params["time_offset_s"] == pytest.approx(shift * dt, abs=0.25 * dt)
+    assert p.params["heading_offset_deg"] == pytest.approx(yaw_deg, abs=0.3)
+    assert p.params["lane_y_m"] == pytest.approx(LANE_M, abs=0.02)
+    assert np.isnan(p.trajectory.keypoints[100:120]).all() and np.isnan(p.pixels[100:120]).all()
+    assert np.isfinite(p.trajectory.keypoints[120:200]).all()
+    assert p.rms_px < 1.25 * math.sqrt(2) * NOISE_PX
 
 
 def test_the_rough_placement_finds_lane_direction_and_progress(ref):
