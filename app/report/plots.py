@@ -255,6 +255,22 @@ def _turns(y: np.ndarray, ylo: float, yhi: float) -> list[float]:
             if ((f + 360.0 * k >= ylo) & (f + 360.0 * k <= yhi)).any()]
 
 
+def _band_label(name: str, flagged: bool, width_pct: float,
+                pct_pt: float) -> tuple[str, float] | None:
+    """The phase name (with " !" when flagged) and a font size that fit a band (about 0.6 em a
+    character), the name abbreviated ("rec.") when only that fits; None when nothing does."""
+    room = width_pct * pct_pt - 2.0
+    mark = " !" if flagged else ""
+    for size in (9.0, 7.5):
+        if len(name + mark) * 0.6 * size <= room:
+            return name + mark, size
+    for n in range(min(len(name) - 1, 5), 2, -1):
+        short = name[:n] + "." + mark
+        if len(short) * 0.6 * 7.5 <= room:
+            return short, 7.5
+    return (mark.strip(), 7.5) if flagged else None
+
+
 def angle_plot_svg(name: str, title: str, curves: AngleCurves, tolerance_deg: float,
                    bands: Sequence[Band], flagged_phases: Sequence[str] = (),
                    figsize: tuple[float, float] = (4.8, 2.7)) -> str:
@@ -281,6 +297,7 @@ def angle_plot_svg(name: str, title: str, curves: AngleCurves, tolerance_deg: fl
     with matplotlib.rc_context(RC | {"svg.hashsalt": name}):
         fig = Figure(figsize=figsize)
         ax = fig.add_axes((0.135, 0.17, 0.82, 0.63))
+        pct_pt = 0.82 * figsize[0] * 72.0 / 100.0  # points per cycle percent
         fig.text(0.015, 0.975, title, ha="left", va="top", fontsize=12, fontweight="bold",
                  color=INK)
         for k, b in enumerate(bands):
@@ -288,13 +305,12 @@ def angle_plot_svg(name: str, title: str, curves: AngleCurves, tolerance_deg: fl
                 ax.axvspan(b.start, b.end, color=GREY_BAND, lw=0, zorder=0)
             if b.start > 0:
                 ax.axvline(b.start, color="#9a9a9a", lw=0.6, zorder=0.5)
-            width = b.end - b.start
-            if width >= 7.0:  # the name above the band
+            label = _band_label(b.phase, b.phase in flagged_phases, b.end - b.start, pct_pt)
+            if label:
                 flagged = b.phase in flagged_phases
-                ax.text((b.start + b.end) / 2, 1.02, b.phase + (" !" if flagged else ""),
+                ax.text((b.start + b.end) / 2, 1.02, label[0],
                         transform=ax.get_xaxis_transform(), ha="center", va="bottom",
-                        fontsize=9 if width >= 12 else 7.5,
-                        color=VERMILLION if flagged else INK,
+                        fontsize=label[1], color=VERMILLION if flagged else INK,
                         fontweight="bold" if flagged else "normal", clip_on=False)
         if np.isfinite(rm).any():
             for off in _turns(np.r_[rm - tolerance_deg, rm + tolerance_deg], ylo, yhi):

@@ -83,14 +83,14 @@ def _jpeg(obs: np.ndarray, ref: np.ndarray, names: tuple[str, ...], colour) -> b
     return buf.tobytes()
 
 
-def build(seconds: float = 14.0, seed: int = 0):
+def build(seconds: float = 14.0, seed: int = 0, style: str = "front_crawl"):
     from sim import SwimConfig, simulate
 
-    tr = simulate(SwimConfig(style="front_crawl", seconds=seconds))
+    tr = simulate(SwimConfig(style=style, seconds=seconds))
     names = tuple(tr.keypoint_names)
     pts = sagittal_frame(tr.keypoints, names)
     cfg = AnalysisConfig.load()
-    reference = joint_angles(pts, names, cfg)
+    reference = joint_angles(pts, names, cfg, supine=style == "backstroke")
     period = stroke_period(tr.t, pts, names)
     ev = detect_events(tr.t, pts, names, period, height=tr.keypoints[..., 2])
     cyc = cycles_at(ev["l_entry"], "l_entry", period)
@@ -156,7 +156,7 @@ def build(seconds: float = 14.0, seed: int = 0):
                        int(np.searchsorted(t, b)), 60.0 / (b - a))
               for i, (a, b) in enumerate(zip(cyc.starts_s, cyc.ends_s, strict=True))]
     report = Report(
-        style="front_crawl",
+        style=style,
         inputs={"video": {"path": "/pool/lane4_side.mp4", "sha256": "ab" * 32},
                 "tracks": None, "style": {"path": "front_crawl.yaml", "sha256": "cd" * 32},
                 "camera": {"path": "side_window.toml", "sha256": "ef" * 32,
@@ -405,3 +405,33 @@ def test_a_linked_video_plays_and_a_network_load_would_be_caught(data, video, br
         "<main>", '<main><img src="https://example.com/pool.png">', 1))
     page = Offline(browser, bad, 768, 1024)
     assert any("Content Security Policy" in e for e in page.errors), page.errors
+
+
+def test_a_report_read_back_from_json_makes_the_same_page(data, tmp_path):
+    report, frames, key_frames = data
+    again = Report.load(report.save(tmp_path / "report.json"))
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    a = write_html(report, frames, tmp_path / "a", key_frames=key_frames).read_text()
+    b = write_html(again, frames, tmp_path / "b", key_frames=key_frames).read_text()
+    assert a == b
+
+
+def test_a_report_with_nothing_to_show_still_makes_a_page(data, tmp_path):
+    """No complete cycle, no fault, a missing key frame, markup in the texts: the page says so
+    and escapes what it is given."""
+    report, frames, _ = data
+    empty = dataclasses.replace(
+        report, cycles=[], table=[], summary=[], faults=[],
+        warnings=["<script>alert(1)</script> fewer than two cycles"],
+        metrics={**report.metrics, "stroke_rate_cpm": None, "cycles": 0})
+    none = dataclasses.replace(frames, cycle=np.full(len(frames), -1),
+                               phase=[""] * len(frames), r_phase=[""] * len(frames))
+    text = write_html(empty, none, tmp_path).read_text()
+    assert "<script>" not in text and "&lt;script&gt;" in text
+    assert "No fault" in text and "<svg" in text  # the (empty) stroke-rate plot
+    assert text.count("No samples of this angle") == sum(a.measurable
+                                                         for a in report.angles.values())
+    one = dataclasses.replace(report, faults=report.faults[:1])
+    text = write_html(one, frames, tmp_path, key_frames={}).read_text()
+    assert "No key frame image" in text and "<img" not in text
