@@ -375,7 +375,8 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
                     "height_m": height_m},
             metrics=metrics, cycles=cycles, phases=list(plan.names),
             angles={n: AngleInfo(config.angles[n].tolerance_deg, ok,
-                                 None if tilt is None else round(tilt, 1))
+                                 None if tilt is None else round(tilt, 1),
+                                 config.angles[n].range_deg, config.angles[n].arm)
                     for n, (ok, tilt) in view.items()},
             table=rows, summary=summary, faults=faults, warnings=warnings)
         # 7. outputs

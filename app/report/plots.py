@@ -60,16 +60,6 @@ RC = {
     "path.simplify": True,
 }
 
-ARM_JOINTS = ("shoulder", "elbow", "wrist", "hand")
-
-
-def follows_right_arm(angle: str) -> bool:
-    """Whether ``angle`` takes the right arm's phases (``FrameTable.r_phase``): a side's arm
-    joints follow their own arm, the trunk and legs the left arm (issue 10, item 4)."""
-    side, _, joint = angle.partition("_")
-    return side == "r" and joint in ARM_JOINTS
-
-
 @dataclass(frozen=True)
 class Band:
     phase: str
@@ -401,7 +391,7 @@ def angle_plots(report: Report, frames: FrameTable, titles: dict[str, str] | Non
         if name not in frames.observed:
             out[name] = None
             continue
-        rng = getattr(info, "range_deg", None)  # if the contract carries analysis.yaml's range
+        rng = info.range_deg  # analysis.yaml's
         if rng:
             lo = float(rng[0])
         else:  # one cut for a joint's left and right, so that their plots read alike
@@ -414,7 +404,7 @@ def angle_plots(report: Report, frames: FrameTable, titles: dict[str, str] | Non
         if curves is None or not np.isfinite(curves.observed_mean).any():
             out[name] = None
             continue
-        bands = bands_r if follows_right_arm(name) else bands_l
+        bands = bands_r if info.arm == "r" else bands_l
         out[name] = angle_plot_svg(name, titles.get(name, name), curves, info.tolerance_deg,
                                    bands, flagged.get(name, ()))
     return out

@@ -56,7 +56,9 @@ class CycleRow:
 class AngleInfo:
     tolerance_deg: float
     measurable: bool
-    plane_tilt_deg: float | None  # mean angle between the angle's plane and the image plane
+    plane_tilt_deg: float | None  # median angle between the angle's plane and the image plane
+    range_deg: tuple[float, float] = (-180.0, 180.0)  # where it is reported (analysis.yaml)
+    arm: str = "l"  # whose phases it is judged in: the left arm's or the right's
 
 
 @dataclass(frozen=True)
@@ -141,7 +143,8 @@ class Report:
             return cls(
                 style=d["style"], inputs=d["inputs"], metrics=d["metrics"],
                 cycles=[CycleRow(**c) for c in d["cycles"]], phases=list(d["phases"]),
-                angles={k: AngleInfo(**v) for k, v in d["angles"].items()},
+                angles={k: AngleInfo(**{**v, "range_deg": tuple(v["range_deg"])})
+                        for k, v in d["angles"].items()},
                 table=[PhaseRow(**r) for r in d["table"]],
                 summary=[PhaseSummary(**r) for r in d["summary"]],
                 faults=[Fault(**f) for f in d["faults"]], warnings=list(d["warnings"]),

@@ -35,7 +35,6 @@ from app.analysis.cycles import cycles_at, stroke_period
 from app.analysis.events import detect_events
 from app.report.frames import FrameTable
 from app.report.html import angle_label, write_html
-from app.report.plots import follows_right_arm
 from app.report.report import AngleInfo, CycleRow, Fault, PhaseRow, PhaseSummary, Report
 from app.report.tables import ERRORS_COLUMNS, write_errors_csv
 
@@ -113,11 +112,12 @@ def build(seconds: float = 14.0, seed: int = 0, style: str = "front_crawl"):
         ref_frame=np.arange(T), observed=observed, reference=dict(reference), names=names,
         obs_px=px, ref_px=px.copy(), obs_score=score)
 
-    angles = {n: AngleInfo(a.tolerance_deg, n != UNMEASURABLE, 72.0 if n == UNMEASURABLE else 8.0)
+    angles = {n: AngleInfo(a.tolerance_deg, n != UNMEASURABLE,
+                           72.0 if n == UNMEASURABLE else 8.0, a.range_deg, a.arm)
               for n, a in cfg.angles.items()}
     table, summary, faults = [], [], []
     for name in angles:
-        labels = right if follows_right_arm(name) else left
+        labels = right if angles[name].arm == "r" else left
         lab = np.array(labels)
         err = frames.error(name)
         for p in PHASES:
