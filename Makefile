@@ -27,6 +27,7 @@ bench: $(STAMP)
 	$(PY) bench/swim.py
 	$(PY) bench/track.py
 	$(PY) bench/render.py
+	$(PY) bench/report_video.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache

@@ -22,8 +22,10 @@
 # Names: `l_` and `r_` angles use the swimmer's own left and right keypoints; nothing is
 # swapped by the view.
 fault:
-  # A fault is a difference beyond the tolerance in at least this share of the cycles.
+  # A fault is a difference beyond the tolerance, the same way, in at least this share of the
+  # cycles, and in at least min_cycles of them (one cycle is a slip, not a habit).
   min_cycle_share: 0.5
+  min_cycles: 2
   # An angle whose plane (spanned by its two directions, on the placed reference) makes more
   # than this with the image plane cannot be measured from this view: it is marked, not judged.
   max_plane_tilt_deg: 60
@@ -135,7 +137,7 @@ angles:
     sign: 1
     body: false
     range_deg: [-180, 180]
-    tolerance_deg: 8
+    tolerance_deg: 10  # the clean simulated crawl varies by up to 8 from cycle to cycle
     label: Trunk
     words: {positive: more inclined (shoulders higher), negative: flatter (shoulders lower)}
   head:  # against the trunk: 0 in line, positive lifted toward the back (prone: head up)

@@ -77,6 +77,7 @@ class Style:
     source: str
     # the comparison's phases: (name, the arm event that starts it), in cycle order
     analysis_phases: tuple[tuple[str, str], ...] = ()
+    alternate: bool = False  # the right limbs follow the left half a cycle later
 
     @property
     def n_poses(self) -> int:
@@ -149,4 +150,5 @@ def load_style(name_or_path: str | Path, body: Body,
         cycle_duration_s=cycle_duration_s or cfg.cycle_duration_s,
         phases=tuple(p.phase for p in cfg.key_poses), targets=tuple(per_pose),
         gain_scale=gains, breathing=cfg.breathing, source=str(path),
-        analysis_phases=tuple((p.name, p.starts) for p in cfg.analysis_phases))
+        analysis_phases=tuple((p.name, p.starts) for p in cfg.analysis_phases),
+        alternate=cfg.alternate)

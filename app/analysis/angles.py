@@ -33,9 +33,15 @@ def swimming_sign(forward: np.ndarray) -> float:
 
 
 def _point(points: np.ndarray, names: tuple[str, ...], p: Point) -> np.ndarray:
-    """[T,2] one point: a keypoint, or the mean of several."""
-    idx = [names.index(p)] if isinstance(p, str) else [names.index(n) for n in p]
-    return points[:, idx].mean(axis=1)
+    """[T,2] one point: a keypoint, or the mean of several (of those known: from the side the
+    hip centre is where the near hip is when the far one is hidden)."""
+    if isinstance(p, str):
+        return points[:, names.index(p)]
+    sel = points[:, [names.index(n) for n in p]]
+    known = np.isfinite(sel).all(axis=2, keepdims=True)
+    n = known.sum(axis=1)
+    with np.errstate(invalid="ignore"):
+        return np.where(n > 0, np.where(known, sel, 0.0).sum(axis=1) / n, np.nan)
 
 
 def swimmer_frame(pixels: np.ndarray, names: tuple[str, ...]) -> np.ndarray:

@@ -107,7 +107,7 @@ def find_faults(summary: list[PhaseSummary], config: AnalysisConfig, t: np.ndarr
         a = config.angles[s.joint]
         if (not s.measurable or s.diff_deg is None or s.cycles == 0
                 or abs(s.diff_deg) <= a.tolerance_deg
-                or s.cycles_flagged < share * s.cycles):
+                or s.cycles_flagged < max(share * s.cycles, config.fault.min_cycles)):
             continue
         score = abs(s.diff_deg) / a.tolerance_deg * s.cycles_flagged / s.cycles
         cands.append((score, s))

@@ -49,6 +49,7 @@ class AngleDef(Strict):
 
 class FaultRule(Strict):
     min_cycle_share: Annotated[float, Field(gt=0, le=1)]
+    min_cycles: Annotated[int, Field(ge=1)]
     max_plane_tilt_deg: Annotated[float, Field(gt=0, le=90)]
 
 

@@ -71,6 +71,9 @@ def stroke_period(t: np.ndarray, points: np.ndarray, names: tuple[str, ...] | li
         raise StrokelabError(f"no clear stroke rhythm in the hands' motion (autocorrelation "
                              f"{best:.2f}); is the swimmer in view for two full cycles?")
     k = next(k for k in cand if ac[k] >= 0.85 * best)  # the first, not a multiple
+    half = [j for j in cand if abs(j - k / 2) <= max(2, 0.1 * k) and ac[j] >= 0.5 * best]
+    if half:  # a strong peak at half the lag: that lag was two cycles
+        k = max(half, key=lambda j: ac[j])
     a, b, c = ac[k - 1], ac[k], ac[k + 1]
     den = a - 2 * b + c
     shift = 0.5 * (a - c) / den if den != 0 else 0.0

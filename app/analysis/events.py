@@ -8,10 +8,11 @@ the limbs themselves. Per arm (``l_`` and ``r_`` prefixed):
   passes the shoulder) / comes out after it (the first time after passing the shoulder); a hand
   must stay in (out) for a share of the period. They need the hand's height above the water
   line: without a calibrated camera these two are not found;
-- ``sweep_start``: the hand's most forward point ahead of its shoulder, where the backward
-  sweep begins; ``sweep_end``: its most backward point;
+- ``sweep_start``: the hand leaves its most forward point ahead of its shoulder (has moved 8% of
+  the trunk length back from it): the backward sweep begins; ``sweep_end``: it leaves its most
+  backward point;
 - ``under_shoulder`` / ``past_hip``: the hand passes its shoulder / its hip moving backward;
-- ``deepest``: the hand's lowest point below its shoulder.
+- ``deepest``: the hand leaves its lowest point below its shoulder.
 
 Per leg: ``kick_down`` / ``kick_up``: the ankle's lowest / highest point against the hip (the
 turning points of the kick).
@@ -46,6 +47,7 @@ class DetectorSettings:
     smooth_s: float = 0.08  # Savitzky-Golay window of the signals
     max_gap_s: float = 0.25  # gaps filled for detection only
     dwell: float = 0.15  # share of the period a hand stays in (out of) the water after entry (exit)
+    depart: float = 0.08  # how far a hand leaves its turning point before the sweep event
 
 
 @dataclass
@@ -97,9 +99,12 @@ def crossings(t: np.ndarray, x: np.ndarray, band: float, downward: bool,
 
 
 def turning_points(t: np.ndarray, x: np.ndarray, prominence: float,
-                   min_distance_s: float) -> np.ndarray:
+                   min_distance_s: float, depart: float = 0.0) -> np.ndarray:
     """Times of the maxima of ``x`` [T] that stand out by ``prominence`` and lie at least
-    ``min_distance_s`` apart, per finite run, refined by a parabola through three samples."""
+    ``min_distance_s`` apart, per finite run. With ``depart`` > 0 the time is when ``x`` has
+    fallen ``depart`` below the maximum after it (the hand has started back: a hand that
+    glides at its most forward point has no sharp maximum, but leaves it at a clear time);
+    without, the maximum itself, refined by a parabola through three samples."""
     dt = float(np.median(np.diff(t)))
     out = []
     ok = np.isfinite(x)
@@ -111,7 +116,14 @@ def turning_points(t: np.ndarray, x: np.ndarray, prominence: float,
         peaks, _ = find_peaks(seg, prominence=prominence,
                               distance=max(1, int(min_distance_s / dt)))
         for p in peaks:
-            if 0 < p < len(seg) - 1:
+            if depart > 0:
+                below = np.flatnonzero(seg[p:] < seg[p] - depart)
+                if below.size == 0:
+                    continue  # the run ends before the hand leaves its turning point
+                j = p + int(below[0])
+                y0, y1 = seg[j - 1] - (seg[p] - depart), seg[j] - (seg[p] - depart)
+                out.append(t[a + j - 1] + dt * y0 / (y0 - y1) if y0 != y1 else t[a + j])
+            elif 0 < p < len(seg) - 1:
                 y0, y1, y2 = seg[p - 1], seg[p], seg[p + 1]
                 den = y0 - 2 * y1 + y2
                 shift = 0.5 * (y0 - y2) / den if den != 0 else 0.0
@@ -148,6 +160,11 @@ def _first_after(times: np.ndarray, anchors: np.ndarray) -> np.ndarray:
     return np.array(out)
 
 
+def _either(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """[T,2] ``a``, with ``b`` where ``a`` is unknown."""
+    return np.where(np.isfinite(a), a, b)
+
+
 def _hand(points: np.ndarray, names: tuple[str, ...], side: str) -> np.ndarray:
     """[T,2] the hand, or the wrist where the hand is not tracked."""
     hand = point(points, names, f"{side}_hand") if f"{side}_hand" in names else None
@@ -174,17 +191,23 @@ def detect_events(t: np.ndarray, points: np.ndarray, names: tuple[str, ...] | li
         return smooth(fill_short_gaps(x, t, s.max_gap_s), t, s.smooth_s)
 
     ev = Events(period_s=float(period_s))
+    other = {"l": "r", "r": "l"}
     for side in "lr":
         hand = _hand(points, names, side)
-        shoulder = point(points, names, f"{side}_shoulder")
-        hip = point(points, names, f"{side}_hip")
+        # the far shoulder and hip hide behind the body from a side camera: the near ones
+        # stand in (seen from the side they nearly coincide)
+        shoulder = _either(point(points, names, f"{side}_shoulder"),
+                           point(points, names, f"{other[side]}_shoulder"))
+        hip = _either(point(points, names, f"{side}_hip"),
+                      point(points, names, f"{other[side]}_hip"))
         ahead = prep(hand[:, 0] - shoulder[:, 0])
         ahead_hip = prep(hand[:, 0] - hip[:, 0])
         below = prep(shoulder[:, 1] - hand[:, 1])
         far = s.prominence * scale
-        ev.times[f"{side}_sweep_start"] = turning_points(t, ahead, far, 0.5 * period_s)
-        ev.times[f"{side}_sweep_end"] = turning_points(t, -ahead, far, 0.5 * period_s)
-        ev.times[f"{side}_deepest"] = turning_points(t, below, far, 0.5 * period_s)
+        leave = s.depart * scale
+        ev.times[f"{side}_sweep_start"] = turning_points(t, ahead, far, 0.5 * period_s, leave)
+        ev.times[f"{side}_sweep_end"] = turning_points(t, -ahead, far, 0.5 * period_s, leave)
+        ev.times[f"{side}_deepest"] = turning_points(t, below, far, 0.5 * period_s, leave)
         ev.times[f"{side}_under_shoulder"] = crossings(t, ahead, s.band * scale, True)
         ev.times[f"{side}_past_hip"] = crossings(t, ahead_hip, s.band * scale, True)
         if height is not None:

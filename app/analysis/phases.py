@@ -34,32 +34,52 @@ class PhasePlan:
     merged: tuple[str, ...]
 
 
-def plan_phases(style_phases: tuple[tuple[str, str], ...], *sides: Events,
-                arm: str = "l") -> PhasePlan:
-    """The style's phases reduced to those whose starting event is found (on ``arm``) in every
-    one of ``sides`` (observed, reference); each missing phase joins the one before it,
-    cyclically."""
-    if not style_phases:
-        raise StrokelabError("the style file names no analysis_phases; list its phases with "
-                             "the event that starts each (see sample_configs/styles/)")
-    found = [all(ev.count(f"{arm}_{e}") > 0 for ev in sides) for _, e in style_phases]
-    if not any(found):
-        raise StrokelabError("none of the style's phase events ("
-                             + ", ".join(e for _, e in style_phases)
-                             + ") was found; is the swimmer in view for two full cycles?")
+def _merged_plan(style_phases: tuple[tuple[str, str], ...], keep: list[bool]) -> PhasePlan:
+    """The plan with the phases of ``keep`` (at least one), each dropped phase joined to the
+    kept one before it, cyclically."""
     n = len(style_phases)
-    first = found.index(True)
+    first = keep.index(True)
     names, events, merged = [], [], []
     for j in range(n):
         k = (first + j) % n
         name, event = style_phases[k]
-        if found[k]:
+        if keep[k]:
             names.append(name)
             events.append(event)
         else:
             names[-1] = f"{names[-1]}+{name}"
             merged.append(name)
     return PhasePlan(tuple(names), tuple(events), tuple(merged))
+
+
+def plan_phases(style_phases: tuple[tuple[str, str], ...], *sides: Events,
+                arm: str = "l", min_share: float = 0.75) -> PhasePlan:
+    """The style's phases reduced to those both sides (observed, reference) show in order:
+    a phase whose starting event is never found (on ``arm``), or is found in its place in
+    fewer than ``min_share`` of the cycles of a side (the events of a poorly seen or an
+    unusual stroke come out of order), joins the phase before it, cyclically, on both sides;
+    the least consistent is dropped first, until the rest hold."""
+    if not style_phases:
+        raise StrokelabError("the style file names no analysis_phases; list its phases with "
+                             "the event that starts each (see sample_configs/styles/)")
+    keep = [all(ev.count(f"{arm}_{e}") > 0 for ev in sides) for _, e in style_phases]
+    if not any(keep):
+        raise StrokelabError("none of the style's phase events ("
+                             + ", ".join(e for _, e in style_phases)
+                             + ") was found; is the swimmer in view for two full cycles?")
+    while True:
+        plan = _merged_plan(style_phases, keep)
+        if len(plan.names) == 1:
+            return plan
+        shares = np.ones(len(plan.names))
+        for ev in sides:
+            cut = cut_phases(ev, plan, arm)
+            if cut.count:
+                shares = np.minimum(shares, np.isfinite(cut.starts).mean(axis=0))
+        worst = int(np.argmin(shares[1:])) + 1  # the cycle's own start always holds
+        if shares[worst] >= min_share:
+            return plan
+        keep[[e for _, e in style_phases].index(plan.events[worst])] = False
 
 
 @dataclass(frozen=True)
@@ -144,3 +164,29 @@ def time_map(observed: PhaseCut, reference: PhaseCut, ref_cycle: int,
         inside = (t >= a_row[0]) & (t < a_end)
         out[inside] = np.interp(t[inside], xa, xb)
     return out
+
+
+def steadiest_event(arm: str, *sides: Events,
+                    candidates: tuple[str, ...] = ("sweep_end", "under_shoulder", "entry",
+                                                   "exit", "sweep_start", "deepest")) -> str:
+    """The arm event whose cycles are steadiest on every side (the smallest coefficient of
+    variation of the intervals between successive events, the worse side counted): the
+    anchor of the time map, so that a poorly seen or biased event cannot skew it."""
+    best, best_cv = None, np.inf
+    for event in candidates:
+        cvs = []
+        for ev in sides:
+            c = cycles_at(ev[f"{arm}_{event}"], event, ev.period_s)
+            d = c.durations_s
+            cvs.append(np.std(d) / np.mean(d) if len(d) >= 2 else np.inf)
+        if max(cvs) < best_cv:
+            best, best_cv = event, max(cvs)
+    if best is None:
+        raise StrokelabError("no arm event repeats steadily enough to align the reference "
+                             "with the swimmer; is the swimmer in view for two full cycles?")
+    return best
+
+
+def anchor_cut(events: Events, event: str, arm: str) -> PhaseCut:
+    """Cycles cut at one event, as a one-phase :class:`PhaseCut` (for the time map)."""
+    return cut_phases(events, PhasePlan(("cycle",), (event,), ()), arm)

@@ -60,3 +60,59 @@ def measurability(keypoints_m: np.ndarray, names, config: AnalysisConfig,
         med = float(np.median(tilt[ok])) if ok.any() else None
         out[name] = (med is None or med <= config.fault.max_plane_tilt_deg, med)
     return out
+
+
+def hidden_keypoints(traj, camera, margin_m: float = 0.01) -> np.ndarray:
+    """[T,K] True where a keypoint of the placed reference ``traj`` (a Trajectory in the pool
+    frame) is hidden from ``camera`` behind one of its own boxes: the line of sight (from
+    where the ray leaves the water, for an air camera and an underwater point) passes through
+    a box other than the two nearest the keypoint, shrunk by ``margin_m``. The observed
+    swimmer, placed the same way, hides the same points: a pose model's answer there is a
+    guess, so angles are not measured from them."""
+    import mujoco
+
+    kp = np.asarray(traj.keypoints, dtype=float)
+    T, K, _ = kp.shape
+    half = np.asarray(traj.box_half_size, dtype=float) - margin_m  # [B,3]
+    hidden = np.zeros((T, K), dtype=bool)
+    R = np.empty(9)
+    eye = camera.position_m
+    for i in range(T):
+        if not np.isfinite(kp[i]).all():
+            continue
+        start = camera.refraction_points(kp[i])  # [K,3] where each sight line leaves water
+        start = np.where((kp[i][:, 2:] < 0) & (camera.medium == "air"), start, eye)
+        centres = traj.box_pos[i]
+        d_own = np.linalg.norm(kp[i][:, None, :] - centres[None], axis=2)  # [K,B]
+        own = np.argsort(d_own, axis=1)[:, :2]  # the segment a keypoint sits on, and its neighbour
+        for b in range(len(centres)):
+            mujoco.mju_quat2Mat(R, traj.box_quat[i, b])
+            Rb = R.reshape(3, 3)
+            o = (start - centres[b]) @ Rb  # [K,3] in the box frame
+            d = (kp[i] - centres[b]) @ Rb - o
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t1 = (-half[b] - o) / d
+                t2 = (half[b] - o) / d
+            lo = np.nanmax(np.minimum(t1, t2), axis=1)
+            hi = np.nanmin(np.maximum(t1, t2), axis=1)
+            through = (lo < hi) & (hi > 0) & (lo < 1)
+            through &= ~(own == b).any(axis=1)
+            hidden[i] |= through
+    return hidden
+
+
+def seen_share(hidden: np.ndarray, names: tuple[str, ...] | list[str], a: AngleDef,
+               frames: np.ndarray) -> float:
+    """The share of ``frames`` [T] (bool) in which angle ``a``'s points are seen: every point
+    it names that is one keypoint, and at least one of those it averages (a hip centre is seen
+    when one hip is). ``hidden`` [T,K] from :func:`hidden_keypoints`."""
+    names = tuple(names)
+    ok = np.ones(len(hidden), dtype=bool)
+    dirs = [a.to] if a.from_ == "water" else [a.from_, a.to]
+    for d in dirs:
+        for p in d:
+            if isinstance(p, str):
+                ok &= ~hidden[:, names.index(p)]
+            else:
+                ok &= (~hidden[:, [names.index(n) for n in p]]).any(axis=1)
+    return float(ok[frames].mean()) if frames.any() else 0.0

@@ -18,6 +18,7 @@ Every input is checked before the first long step; the folder is written all or 
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import logging
 import time
@@ -37,6 +38,9 @@ STAGES = ("track", "swim", "events", "placement", "compare", "reference video",
           "side by side", "overlay", "report")
 MIN_CYCLES = 2
 LOW_SCORE = 0.5
+MIN_SEEN_SHARE = 0.6  # an angle whose points the body hides more often is not judged
+GROSS_TRUNKS = 1.0  # farther from the placed reference than this: a wrong detection
+LANE_REDO_M = 0.2  # a fitted lane this far from the rough one redraws the water line
 
 
 def sha256(path: Path) -> str:
@@ -64,6 +68,7 @@ class Observed:
     events: object
     height: np.ndarray | None
     lane_y_m: float | None
+    heading_x: float | None  # +1 swimming toward +x in the pool, -1 toward -x
 
 
 def _check_tracks(track, info, path: Path) -> None:
@@ -78,34 +83,66 @@ def _check_tracks(track, info, path: Path) -> None:
                              "tracks made from this video")
 
 
-def _observed(track, camera, config, style, ref_hip_z_m: float) -> Observed:
+def _heading_x(camera, track, lane: float) -> float:
+    """+1 when the swimmer swims toward +x in the pool, -1 toward -x: the hips' path on the
+    lane's plane."""
+    from app.analysis.signals import point
+    from vision.camera import Plane
+
+    hips = point(track.keypoints, track.names, ["l_hip", "r_hip"])
+    ok = np.isfinite(hips).all(axis=1)
+    if ok.sum() < 2:
+        raise StrokelabError("the swimmer's hips are never seen: cannot tell where they swim")
+    x = camera.backproject(hips[ok], Plane.lane_plane(lane))[:, 0]
+    return 1.0 if np.polyfit(track.t[ok], x, 1)[0] >= 0 else -1.0
+
+
+def _heights(pixels, names, camera, lane: float, heading_x: float, px_per_m: float):
+    """[T,K] the keypoints' heights above the water, each on its own side's plane
+    (:func:`app.analysis.water.height_m`), in the pixels' scale (the detector's thresholds
+    are shares of the trunk as it is seen)."""
+    from app.analysis.water import height_m, side_planes_y_m
+
+    planes = side_planes_y_m(names, lane, heading_x)
+    return height_m(pixels, camera, planes) * px_per_m
+
+
+def _px_per_m(pts, names, ref) -> float:
+    """How many of the points' units make a metre: the trunk seen against the reference's."""
+    from app.analysis.signals import trunk_length
+
+    return trunk_length(pts, names) / trunk_length(ref.keypoints[..., [0, 2]],
+                                                    tuple(ref.keypoint_names))
+
+
+def _observed(track, camera, ref, ref_hip_z_m: float, lane: float | None = None) -> Observed:
     from app.analysis.angles import swimmer_frame
     from app.analysis.cycles import stroke_period
     from app.analysis.events import detect_events
     from app.analysis.placement import lane_y_m
-    from app.analysis.water import height_above_water_px
 
     raw = np.where(track.interpolated[..., None], np.nan, track.keypoints)
     names = track.names
     pts = swimmer_frame(raw, names)
     period = stroke_period(track.t, pts, names)
-    height = lane = None
+    height = heading = None
     if camera is not None:
-        lane = lane_y_m(camera, track, ref_hip_z_m)
-        height = height_above_water_px(raw, camera, lane, (-5.0, 60.0))
+        lane = lane_y_m(camera, track, ref_hip_z_m) if lane is None else lane
+        heading = _heading_x(camera, track, lane)
+        height = _heights(raw, names, camera, lane, heading, _px_per_m(pts, names, ref))
     ev = detect_events(track.t, pts, names, period, height=height)
-    return Observed(track, raw, period, ev, height, lane)
+    return Observed(track, raw, period, ev, height, lane, heading)
 
 
-def _reference_events(ref, camera, lane_y: float | None):
-    """The reference's events as the same camera sees them: kept in the middle of its view
-    at the swimmer's lane (a rough placement: enough for events, which are body-relative or
-    against the water line); without a camera, seen from the side with its own heights."""
+def _reference_events(ref, camera, obs: Observed):
+    """The reference's events as the same camera sees them, by the same detector: kept in
+    the middle of its view at the swimmer's lane and heading (a rough placement: enough for
+    events, which are body-relative or against the water line); without a camera, seen from
+    the side with its own heights."""
     from app.analysis.angles import sagittal_frame, swimmer_frame
     from app.analysis.cycles import stroke_period
     from app.analysis.events import detect_events
     from app.analysis.signals import point
-    from app.analysis.water import height_above_water_px
 
     names = tuple(ref.keypoint_names)
     if camera is None:
@@ -114,13 +151,78 @@ def _reference_events(ref, camera, lane_y: float | None):
                              height=ref.keypoints[..., 2])
     kp = ref.keypoints.copy()
     hips = point(kp, names, ["l_hip", "r_hip"])
-    kp[..., 0] += (camera.position_m[0] - hips[:, 0])[:, None]
-    kp[..., 1] += (lane_y - hips[:, 1])[:, None]
+    turn = obs.heading_x  # turned about its hips to swim the way the swimmer does
+    kp[..., 0] = camera.position_m[0] + turn * (kp[..., 0] - hips[:, None, 0])
+    kp[..., 1] = obs.lane_y_m + turn * (kp[..., 1] - hips[:, None, 1])
     px = camera.project(kp.reshape(-1, 3)).reshape(len(kp), -1, 2)
     pts = swimmer_frame(px, names)
-    h = height_above_water_px(px, camera, lane_y,
-                              (camera.position_m[0] - 10.0, camera.position_m[0] + 10.0))
+    h = _heights(px, names, camera, obs.lane_y_m, obs.heading_x, _px_per_m(pts, names, ref))
     return detect_events(ref.t, pts, names, stroke_period(ref.t, pts, names), height=h)
+
+
+@dataclass
+class Alignment:
+    """Phases on both sides and the time map: ``cuts`` per arm ("l", "r"), cut at the
+    style's events; ``timing`` the arm the time map follows (the one the camera sees best);
+    ``derived`` the arm whose phases were taken half a cycle from the other's (or None)."""
+
+    plan: object
+    cuts: dict
+    timing: str
+    derived: str | None
+    ref_cycle: int
+    ref_t: np.ndarray
+    anchor: str  # the event the time map is anchored at
+    cycles: object  # the observed cycles cut at it (stroke rate, cycle table, cycle %)
+
+
+def _align(obs: Observed, ref, camera, style, track) -> Alignment:
+    from app.analysis.phases import (
+        PhaseCut,
+        anchor_cut,
+        cut_phases,
+        plan_phases,
+        reference_cycle,
+        steadiest_event,
+        time_map,
+    )
+
+    ref_events = _reference_events(ref, camera, obs)
+    arms = "lr" if style.alternate else "l"
+    # the time map follows the arm the camera sees best (a side camera sees the far arm
+    # through the body for much of its pull); the left on a tie
+    seen = {a: float(np.isfinite(obs.raw_px[:, [track.names.index(f"{a}_{k}")
+                                                for k in ("wrist", "elbow")]]).all(axis=2)
+                     .mean()) for a in arms}
+    timing = max(arms, key=lambda a: (round(seen[a], 1), a == "l"))
+    plan = plan_phases(style.analysis_phases, obs.events, ref_events, arm=timing)
+    cuts = {a: cut_phases(obs.events, plan, a) for a in arms}
+    derived = None
+    if style.alternate:
+        other = "r" if timing == "l" else "l"
+        if seen[other] < 0.8 * seen[timing] or cuts[other].count < cuts[timing].count - 1:
+            half = 0.5 * obs.period_s
+            t_cut = cuts[timing]
+            cuts[other] = PhaseCut(plan, t_cut.starts + half, t_cut.ends + half)
+            derived = other
+    # the time map: each observed cycle onto one steady reference cycle, linearly between the
+    # steadiest of the arm's events (a biased or poorly seen event would skew it)
+    anchor = steadiest_event(timing, obs.events, ref_events)
+    obs_anchor, ref_anchor = (anchor_cut(e, anchor, timing) for e in (obs.events, ref_events))
+    rc = reference_cycle(ref_anchor)
+    return Alignment(plan, cuts, timing, derived, rc,
+                     time_map(obs_anchor, ref_anchor, rc, track.t), anchor, obs_anchor)
+
+
+def _gross_errors(track, ref_px: np.ndarray) -> np.ndarray:
+    """[T,K] observed keypoints more than GROSS_TRUNKS trunk lengths from the placed
+    reference's: no difference of technique moves a joint that far from where the body is, a
+    wrong detection does."""
+    from app.analysis.signals import trunk_length
+
+    d = np.linalg.norm(track.keypoints - ref_px, axis=2)
+    with np.errstate(invalid="ignore"):
+        return d > GROSS_TRUNKS * trunk_length(track.keypoints, track.names)
 
 
 def _confidence(track, config) -> dict[str, np.ndarray]:
@@ -206,10 +308,10 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
     from app.analysis.angles import joint_angles, swimmer_frame
     from app.analysis.compare import find_faults, phase_rows, summarize
     from app.analysis.config import AnalysisConfig
-    from app.analysis.phases import cut_phases, plan_phases, reference_cycle, time_map
-    from app.analysis.placement import place_reference
+    from app.analysis.cycles import stroke_period
+    from app.analysis.placement import place
     from app.analysis.signals import point
-    from app.analysis.view import measurability
+    from app.analysis.view import hidden_keypoints, measurability, seen_share
     from app.pipeline.outputs import output_folder
     from app.pipeline.reference import simulated_reference
     from app.report.frames import FrameTable
@@ -263,51 +365,69 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
         if float(np.mean(seen)) < LOW_SCORE:
             warnings.append(f"the pose model's keypoint scores are low (mean "
                             f"{np.mean(seen):.2f}): angles may be unreliable")
-        # 2. the observed strokes
+        # 2. the observed strokes; 3. the reference at the swimmer's own cycle
         report(progress, "events", 0, 3)
-        ref_hip_z = -0.25 if ref_traj is None else float(np.median(
-            point(ref_traj.keypoints, tuple(ref_traj.keypoint_names), ["l_hip", "r_hip"])[:, 2]))
-        obs = _observed(track, cam, config, sty, ref_hip_z)
-        # 3. the reference
         simulated = ref_traj is None
-        if simulated:
-            ref_traj, ref_path = simulated_reference(sty.source, obs.period_s, height_m,
+        if simulated:  # the swimmer's own cycle, from the points the model saw
+            raw = np.where(track.interpolated[..., None], np.nan, track.keypoints)
+            period = stroke_period(track.t, swimmer_frame(raw, track.names), track.names)
+            ref_traj, ref_path = simulated_reference(sty.source, period, height_m,
                                                      progress=progress)
         else:
             ref_path = Path(reference)
+        ref_hip_z = float(np.median(point(ref_traj.keypoints, tuple(ref_traj.keypoint_names),
+                                          ["l_hip", "r_hip"])[:, 2]))
+        obs = _observed(track, cam, ref_traj, ref_hip_z)
         report(progress, "events", 1, 3)
         # 4. events, phases, alignment
-        ref_events = _reference_events(ref_traj, cam, obs.lane_y_m)
-        plan = plan_phases(sty.analysis_phases, obs.events, ref_events)
+        al = _align(obs, ref_traj, cam, sty, track)
+        if al.cycles.count < MIN_CYCLES:
+            n = al.cycles.count
+            raise StrokelabError(
+                f"{video}: {n} complete stroke cycle{'s' if n != 1 else ''} found in "
+                f"{track.t[-1]:.1f} s; the comparison needs at least {MIN_CYCLES}: film the "
+                f"swimmer for at least {(MIN_CYCLES + 1) * obs.period_s:.0f} s in view")
+        report(progress, "events", 3, 3)
+        # 5. the reference where the swimmer is
+        report(progress, "placement", 0, 1)
+        placement = place(ref_traj, al.ref_t, track, cam)
+        fitted_lane = placement.params.get("lane_y_m")
+        if cam is not None and fitted_lane is not None \
+                and abs(fitted_lane - obs.lane_y_m) > LANE_REDO_M:
+            # the rough lane put the water line in the wrong place: cut again with the fit's
+            log.info("lane %.2f m, not %.2f m: events again", fitted_lane, obs.lane_y_m)
+            obs = _observed(track, cam, ref_traj, ref_hip_z, lane=fitted_lane)
+            al = _align(obs, ref_traj, cam, sty, track)
+            placement = place(ref_traj, al.ref_t, track, cam)
+        hidden = np.zeros(track.scores.shape, dtype=bool)
+        if cam is not None and placement.trajectory is not None:
+            # what the body hides from this camera the pose model can only guess: fit again
+            # without those points, and measure no angle from them
+            hidden = hidden_keypoints(placement.trajectory, cam)
+            seen_track = dataclasses.replace(track, scores=np.where(hidden, 0.0, track.scores))
+            placement = place(ref_traj, al.ref_t, seen_track, cam)
+            # and a point the model put farther from the placed body than any technique moves
+            # it is a mistaken detection (the far hip found on the near one): not measured
+            hidden |= _gross_errors(track, placement.pixels)
+        plan, cuts, ref_t, rc = al.plan, al.cuts, al.ref_t, al.ref_cycle
         if plan.merged:
             why = ("without a calibrated camera the water line is unknown, so hand entry and "
                    "exit are not found" if cam is None else "their starting events were not "
                    "found")
             warnings.append(f"phases {', '.join(plan.merged)} are merged into the phase "
                             f"before: {why}")
-        cuts = {"l": cut_phases(obs.events, plan, "l")}
-        if sty.alternate:
-            cuts["r"] = cut_phases(obs.events, plan, "r")
-        if cuts["l"].count < MIN_CYCLES:
-            raise StrokelabError(
-                f"{video}: {cuts['l'].count} complete stroke cycle"
-                f"{'s' if cuts['l'].count != 1 else ''} found in {track.t[-1]:.1f} s; the "
-                f"comparison needs at least {MIN_CYCLES}: film the swimmer for at least "
-                f"{(MIN_CYCLES + 1) * obs.period_s:.0f} s in view")
-        ref_cut = cut_phases(ref_events, plan, "l")
-        rc = reference_cycle(ref_cut)
-        ref_t = time_map(cuts["l"], ref_cut, rc, track.t)
-        report(progress, "events", 3, 3)
-        # 5. the reference where the swimmer is
-        report(progress, "placement", 0, 1)
-        placement = place_reference(ref_traj, ref_t, track, cam)
+        if al.derived:
+            warnings.append(f"the {'left' if al.derived == 'l' else 'right'} arm is mostly "
+                            "hidden from this camera: its phases are taken half a cycle from "
+                            "the other arm's")
         warnings.extend(placement.warnings)
         report(progress, "placement", 1, 1)
         # 6. angles, per phase, faults
         report(progress, "compare", 0, 1)
         supine = sty.orientation == "supine"
         names = track.names
-        observed = joint_angles(swimmer_frame(track.keypoints, names), names, config, supine)
+        seen_px = np.where(hidden[..., None], np.nan, track.keypoints)
+        observed = joint_angles(swimmer_frame(seen_px, names), names, config, supine)
         reference_px = placement.pixels
         ref_ok = np.isfinite(reference_px).all(axis=2).any(axis=1)
         reference_ang = {k: np.full(len(track), np.nan) for k in observed}
@@ -318,12 +438,20 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
         if placement.trajectory is not None and cam is not None:
             view = measurability(placement.trajectory.keypoints, names, config,
                                  cam.position_m)
+            turned = [n for n, (ok, _) in view.items() if not ok]
+            in_cycles = al.cycles.label(track.t)[0] >= 0
+            behind = [n for n, a in config.angles.items() if view[n][0]
+                      and seen_share(hidden, names, a, in_cycles) < MIN_SEEN_SHARE]
+            view.update({n: (False, view[n][1]) for n in behind})
         else:
             view = {n: (True, None) for n in config.angles}
-        unmeasurable = [n for n, (ok, _) in view.items() if not ok]
-        if unmeasurable:
+            turned, behind = [], []
+        if turned:
             warnings.append("not measurable from this view (their plane is turned away from "
-                            "the camera): " + ", ".join(unmeasurable))
+                            "the camera): " + ", ".join(turned))
+        if behind:
+            warnings.append("not measurable from this view (the body hides them from the "
+                            "camera for most of the stroke): " + ", ".join(behind))
         rows = phase_rows(track.t, observed, reference_ang, confidence, cuts, config)
         summary = summarize(rows, config, {n: ok for n, (ok, _) in view.items()})
         frames_idx = np.arange(len(track))
@@ -332,11 +460,12 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
         style_warning = _style_warning(obs, sty)
         if style_warning:
             warnings.append(style_warning)
-        metrics = _metrics(obs, cuts["l"], cam, placement)
+        metrics = _metrics(obs, al.cycles, cam, placement)
         metrics["fps"] = round(info.fps, 3)
         report(progress, "compare", 1, 1)
         # the per-frame table
-        cyc, ph, frac = cuts["l"].label(track.t)
+        cyc, _, _ = al.cycles.label(track.t)
+        _, ph, frac = cuts["l"].label(track.t)
         rcut = cuts.get("r", cuts["l"])
         _, rph, rfrac = rcut.label(track.t)
         ref_frame = np.full(len(track), -1)
@@ -350,7 +479,7 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
             names=tuple(names), obs_px=track.keypoints, ref_px=reference_px,
             obs_score=track.scores)
         fps = info.fps
-        cut = cuts["l"]
+        cut = al.cycles
         cycles = [CycleRow(index=c, start_s=round(float(cut.starts[c, 0]), 4),
                            end_s=round(float(cut.ends[c]), 4),
                            start_frame=round(cut.starts[c, 0] * fps),
@@ -390,6 +519,7 @@ def _write_outputs(rep, table, placement, cam, video: Path, out: Path, written: 
     """errors.csv, frames.csv, the videos, report.html and report.json (last: its presence
     says the folder is complete)."""
     from app.report import html
+    from app.report.tables import write_errors_csv
 
     files = {"report_json": "report.json", "errors_csv": "errors.csv",
              "frames_csv": "frames.csv", "report_html": "report.html"}
@@ -398,7 +528,7 @@ def _write_outputs(rep, table, placement, cam, video: Path, out: Path, written: 
                      overlay="overlay.mp4")
     written += [out / f for f in files.values()]
     table.save_csv(out / "frames.csv")
-    html.write_errors_csv(rep, out / "errors.csv")
+    write_errors_csv(rep, out / "errors.csv")
     vids: dict[str, Path] = {}
     key_frames = None
     if videos:

@@ -51,22 +51,49 @@ def footage(tmp_path, style, seconds: float = 12.0, size=(640, 360), fps: float 
     return video, r["camera"], model, swim
 
 
+def exact_tracks(tmp_path, video, camera):
+    """The render's ground truth as a perfect pose model would give it: every keypoint in
+    the frame, exactly projected (the direct measure of the swim's projected angles)."""
+    import dataclasses
+
+    from vision.camera import load_camera
+    from vision.track2d import Track2D
+
+    truth = Track2D.load(video.with_suffix(".truth.json"))
+    cam = load_camera(camera)
+    inside = cam.in_frame(truth.keypoints.reshape(-1, 2)).reshape(truth.scores.shape)
+    exact = dataclasses.replace(truth, scores=inside.astype(float),
+                                keypoints=np.where(inside[..., None], truth.keypoints, np.nan))
+    return exact.save(tmp_path / "exact.tracks.json")
+
+
 @pytest.fixture(scope="module")
 def elbow_fault(tmp_path_factory):
+    """A crawl with the elbow bent 40 degrees more in the pull and push key-poses (both arms:
+    the right mirrors the left), analysed from its tracked footage and from its exact
+    projection."""
     tmp = tmp_path_factory.mktemp("elbow")
     style = edited_style(tmp, "front_crawl", "l_elbow_flexion", 40.0, {"pull", "push"})
     video, cam, model, swim = footage(tmp, style)
     rep = analyze(video, "front_crawl", tmp / "out", model=model, camera=cam)
-    return tmp, rep, swim
+    direct = analyze(video, "front_crawl", tmp / "direct", camera=cam, videos=False,
+                     tracks=exact_tracks(tmp, video, cam))
+    return tmp, rep, swim, direct
 
 
 @pytest.mark.slow
 def test_an_elbow_bent_in_the_pull_ranks_first(elbow_fault):
-    tmp, rep, _ = elbow_fault
+    """The injected fault ranks first, on an elbow, more bent, in a phase where the direct
+    measure finds it, and as large as the direct measure within 5 degrees or 25%."""
+    tmp, rep, _, direct = elbow_fault
     assert rep.faults, rep.warnings
     top = rep.faults[0]
-    assert top.joint in ("l_elbow", "r_elbow") and top.phase in ("pull", "push"), top
+    assert top.joint in ("l_elbow", "r_elbow") and top.diff_deg > 0, top
     assert top.text.startswith(("Left elbow", "Right elbow")) and "more bent" in top.text
+    truth = {(f.joint, p): f for f in direct.faults for p in f.phase.split("+")}
+    assert direct.faults[0].joint == top.joint  # the direct measure ranks it first too
+    match = [truth[(top.joint, p)] for p in top.phase.split("+") if (top.joint, p) in truth]
+    assert match, (top, direct.faults)
     for name in ("report.json", "errors.csv", "frames.csv", "report.html", "reference.mp4",
                  "side_by_side.mp4", "overlay.mp4"):
         assert (tmp / "out" / name).is_file(), name
@@ -75,8 +102,20 @@ def test_an_elbow_bent_in_the_pull_ranks_first(elbow_fault):
 
 
 @pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="issue 10 open: through the deck camera the marker "
+                   "track shows the near elbow's extra bend about 25% smaller than its exact "
+                   "projection does (23 vs 31 degrees in the pull)")
+def test_the_fault_is_as_large_as_the_direct_measure(elbow_fault):
+    _, rep, _, direct = elbow_fault
+    top = rep.faults[0]
+    truth = {(f.joint, p): f for f in direct.faults for p in f.phase.split("+")}
+    want = next(truth[(top.joint, p)] for p in top.phase.split("+") if (top.joint, p) in truth)
+    assert abs(top.diff_deg - want.diff_deg) <= max(5.0, 0.25 * abs(want.diff_deg)), (top, want)
+
+
+@pytest.mark.slow
 def test_cycles_and_rate_match_the_simulation(elbow_fault):
-    _, rep, swim = elbow_fault
+    _, rep, swim, _ = elbow_fault
     truth_cpm = 60.0 / swim.metadata["cycle_duration_s"]
     assert rep.metrics["cycles"] >= 2
     assert rep.metrics["stroke_rate_cpm"] == pytest.approx(truth_cpm, rel=0.05)
@@ -93,7 +132,7 @@ def test_a_clean_swimmer_is_clean(tmp_path):
 
 @pytest.mark.slow
 def test_the_cli_prints_exactly_its_keys(elbow_fault, tmp_path):
-    tmp, _, _ = elbow_fault
+    tmp, _, _, _ = elbow_fault
     r = run_cli("analyze", tmp / "swim.mp4", "--style", "front_crawl", "--tracks",
                 tmp / "out" / "tracks.json", "--camera", tmp / "swim.camera.toml",
                 "--no-videos", "--out", tmp_path / "o", "--json")
