@@ -36,5 +36,10 @@ def _demo_lines(s) -> str:
     lines.append(f"tracked {s['tracked_keypoints']} of {s['visible_keypoints']} visible "
                  f"keypoints over {s['frames']} frames: median error "
                  f"{fmt(s['median_error_px'], '.2f')} px, 95th percentile "
-                 f"{fmt(s['p95_error_px'], '.2f')} px ({s['total_s']:.0f} s in all)")
+                 f"{fmt(s['p95_error_px'], '.2f')} px")
+    lines.append("the swimmer against the reference (its elbows bend 40 deg more in the pull "
+                 "and push), faults largest first:")
+    lines += [f"  {i}. {text}" for i, text in enumerate(s["faults"], start=1)] or ["  none"]
+    lines.append(f"the known fault {'comes first' if s['fault_found'] else 'was NOT found first'}"
+                 f"; report: {s['report_html']} ({s['total_s']:.0f} s in all)")
     return "\n".join(lines)

@@ -414,8 +414,9 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
             why = ("without a calibrated camera the water line is unknown, so hand entry and "
                    "exit are not found" if cam is None else "their starting events were not "
                    "found")
-            warnings.append(f"phases {', '.join(plan.merged)} are merged into the phase "
-                            f"before: {why}")
+            merged = " and ".join(plan.merged)
+            warnings.append(f"the {merged} phase{'s are' if len(plan.merged) > 1 else ' is'} "
+                            f"merged into the phase before: {why}")
         if al.derived:
             warnings.append(f"the {'left' if al.derived == 'l' else 'right'} arm is mostly "
                             "hidden from this camera: its phases are taken half a cycle from "
@@ -446,12 +447,15 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
         else:
             view = {n: (True, None) for n in config.angles}
             turned, behind = [], []
+        def labels(angles: list[str]) -> str:
+            return ", ".join(config.angles[n].label for n in angles)
+
         if turned:
             warnings.append("not measurable from this view (their plane is turned away from "
-                            "the camera): " + ", ".join(turned))
+                            "the camera): " + labels(turned))
         if behind:
             warnings.append("not measurable from this view (the body hides them from the "
-                            "camera for most of the stroke): " + ", ".join(behind))
+                            "camera for most of the stroke): " + labels(behind))
         rows = phase_rows(track.t, observed, reference_ang, confidence, cuts, config)
         summary = summarize(rows, config, {n: ok for n, (ok, _) in view.items()})
         frames_idx = np.arange(len(track))

@@ -17,7 +17,8 @@ from common.files import check_writable
 
 @contextlib.contextmanager
 def output_folder(out_dir: Path, command: str) -> Iterator[list[Path]]:
-    """Yield the list the caller adds each file it will write to (before writing it). One
+    """Yield the list the caller adds each file (or folder) it will write to (before writing
+    it). One
     ``command`` at a time per folder: another's cleanup would take this one's files."""
     out_dir = Path(out_dir)
     if out_dir.exists() and not out_dir.is_dir():
@@ -41,7 +42,10 @@ def output_folder(out_dir: Path, command: str) -> Iterator[list[Path]]:
         yield written
     except BaseException:
         for path in written:
-            path.unlink(missing_ok=True)
+            if path.is_dir():
+                shutil.rmtree(path, ignore_errors=True)
+            else:
+                path.unlink(missing_ok=True)
         if made:
             shutil.rmtree(out_dir, ignore_errors=True)
         raise

@@ -120,6 +120,10 @@ def test_cycles_and_rate_match_the_simulation(elbow_fault):
     assert rep.metrics["cycles"] >= 2
     assert rep.metrics["stroke_rate_cpm"] == pytest.approx(truth_cpm, rel=0.05)
     assert rep.metrics["stroke_length_m"] is not None  # calibrated camera
+    hips = 0.5 * (swim.keypoint("l_hip") + swim.keypoint("r_hip"))[:, 0]
+    true = [(hips[b] - hips[a]) / (swim.t[b] - swim.t[a]) for a, b in
+            (np.searchsorted(swim.t, [c.start_s, c.end_s]) for c in rep.cycles)]
+    assert rep.metrics["speed_mps"] == pytest.approx(float(np.mean(true)), rel=0.1)
 
 
 @pytest.mark.slow

@@ -1,6 +1,7 @@
-"""``strokelab demo`` end to end: a simulated swim rendered from the underwater side window
-with markers, tracked with the marker pose model, recovers the visible ground-truth keypoints
-within 2 px median and 5 px at the 95th percentile (the issue's bar)."""
+"""``strokelab demo`` end to end: a simulated swimmer with a known fault (elbows bent 40 degrees
+more in the pull and push) rendered from the deck camera with markers, tracked with the marker
+pose model, recovers the visible ground-truth keypoints within 2 px median and 5 px at the 95th
+percentile, and the comparison with the reference puts the known fault first."""
 
 from __future__ import annotations
 
@@ -16,10 +17,12 @@ from vision.track2d import Track2D
 
 @pytest.mark.slow
 def test_demo_tracks_the_markers_within_the_bar(tmp_path):
-    s = run_demo(tmp_path / "demo", distance_m=4.0, size=(1280, 720))
+    s = run_demo(tmp_path / "demo", distance_m=10.0, size=(1280, 720))
     assert tuple(k for k in SUMMARY_KEYS if k in s) == SUMMARY_KEYS
     for key in ("trajectory", "video", "truth", "camera", "model", "track"):
         assert (tmp_path / "demo").joinpath(s[key].split("/")[-1]).exists(), key
+    assert s["fault_found"] and s["faults"][0].startswith(("Right elbow", "Left elbow")), s
+    assert (tmp_path / "demo" / "comparison" / "report.html").is_file()
     assert s["visible_keypoints"] > 500
     assert s["tracked_keypoints"] > 0.9 * s["visible_keypoints"]
     assert s["median_error_px"] < 2.0 and s["p95_error_px"] < 5.0, json.dumps(s)

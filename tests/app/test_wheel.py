@@ -53,8 +53,9 @@ def test_the_wheel_runs_from_an_empty_folder(installed):
     f = json.loads(_run([strokelab, "float", "--seconds", "2", "--json"], empty, env))
     assert 0.1 < f["draft_m"] < 1.0 and f["fluid_model"] == "surface"
     out = _run([strokelab, "demo"], empty, env)
-    assert "median error" in out
+    assert "median error" in out and "the known fault comes first" in out, out
     demo = empty / "out" / "demo"
-    assert (demo / "front_crawl_side_window.mp4").stat().st_size > 10_000
-    assert (demo / "front_crawl_side_window.tracks.json").is_file()
+    assert (demo / "front_crawl_deck.mp4").stat().st_size > 10_000
+    assert (demo / "front_crawl_deck.tracks.json").is_file()
+    assert (demo / "comparison" / "report.html").is_file()
     assert not list(empty.rglob("*.tmp"))
