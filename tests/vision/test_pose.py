@@ -429,7 +429,7 @@ def test_a_card_input_size_that_contradicts_the_model_is_refused_on_load(tmp_pat
         load_model(path)
     assert str(e.value) == (
         f"{path}: the model card {card} says input.size [256, 144] (256x144 px, w x h), but the "
-        "model's input input is fixed at 512x288 px ([1, 3, 288, 512]); set input.size: "
+        "model's input tensor 'input' is fixed at 512x288 px ([1, 3, 288, 512]); set input.size: "
         "[512, 288] in the card, or remove it (a fixed input size is read from the model)")
     card.write_text("format: heatmap\nlayout: coco17\ninput:\n  size: [512, 288]\n")
     people = load_model(path)(np.zeros((720, 1280, 3), np.uint8))

@@ -123,7 +123,7 @@ class Adapter:
             mw, mh = ("?" if f is None else f for f in fixed)
             raise CardConflict(
                 f"says input.size [{cw}, {ch}] ({cw}x{ch} px, w x h), but the "
-                f"model's input {t.name} is fixed at {mw}x{mh} px ({list(t.shape)}); set "
+                f"model's input tensor {t.name!r} is fixed at {mw}x{mh} px ({list(t.shape)}); set "
                 f"input.size: [{mw}, {mh}] in the card, or remove it (a fixed input size is "
                 "read from the model)")
         size = card.input.size or fixed
