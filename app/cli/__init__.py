@@ -49,6 +49,7 @@ def _register() -> None:
     from app.cli.calibrate import calibrate_app
     from app.cli.demo import demo
     from app.cli.render import render
+    from app.cli.report import report
     from app.cli.swim import float_, model, simulate
     from app.cli.track import track
 
@@ -59,6 +60,7 @@ def _register() -> None:
     app.command()(track)
     app.command()(render)
     app.command()(analyze)
+    app.command()(report)
     app.command()(demo)
 
 

@@ -22,19 +22,6 @@ CHROMIUM = Path("/usr/bin/chromium")
 STYLE = "front_crawl"
 
 
-def _register():
-    """The command on the CLI (app/cli/__init__.py registers it; until then, here)."""
-    from app.cli import app
-    from app.cli.report import report
-
-    names = {c.name or c.callback.__name__ for c in app.registered_commands}
-    if "report" not in names:
-        app.command()(report)
-
-
-_register()
-
-
 @pytest.fixture(scope="module")
 def swim(tmp_path_factory):
     from sim import SwimConfig, simulate
