@@ -28,6 +28,7 @@ bench: $(STAMP)
 	$(PY) bench/track.py
 	$(PY) bench/render.py
 	$(PY) bench/report_video.py
+	cd bench && ../$(PY) analyze.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache
