@@ -430,7 +430,11 @@ def write_html(report: Report, frames: FrameTable, out_dir: Path, *,
     out_dir = Path(out_dir)
     text = render_html(report, frames, out_dir, key_frames=key_frames, videos=videos,
                        max_video_mb=max_video_mb)
-    path = out_dir / "report.html"
+    return write_page(out_dir / "report.html", text)
+
+
+def write_page(path: Path, text: str) -> Path:
+    """Write a page atomically; a failure is a ReportError naming the file."""
     try:
         return atomic_write_text(path, text)
     except OSError as e:

@@ -32,8 +32,7 @@ from app.report.plots import (
     phase_bands,
     rate_plot_svg,
 )
-from app.report.report import CycleRow, ReportError
-from common.files import atomic_write_text
+from app.report.report import CycleRow
 
 SIDE_STYLE = {"l": (BLUE, "-"), "r": (VERMILLION, (0, (5, 2)))}
 CAMERA_TITLES = {"side_window": "Side window (under water, 0.7 m deep)",
@@ -388,8 +387,4 @@ def write_sim_html(rep, series, out_dir: Path, *, key_frames: dict[str, list[byt
     out_dir = Path(out_dir)
     text = render_sim_html(rep, series, out_dir, key_frames=key_frames, videos=videos,
                            max_video_mb=max_video_mb)
-    path = out_dir / "sim_report.html"
-    try:
-        return atomic_write_text(path, text)
-    except OSError as e:
-        raise ReportError(f"cannot write {path}: {e.strerror or e}") from None
+    return page.write_page(out_dir / "sim_report.html", text)

@@ -44,7 +44,6 @@ STARTS = [("entry", "entry"), ("sweep_start", "catch"), ("under_shoulder", "pull
           ("past_hip", "push"), ("exit", "exit")]
 FAULT_JOINT, FAULT_PHASES, FAULT_DEG = "l_elbow", ("pull", "push"), 35.0
 UNMEASURABLE = "head"
-CHROMIUM = Path("/usr/bin/chromium")
 
 
 def _labels(t: np.ndarray, ev, side: str, period: float) -> list[str]:
@@ -311,25 +310,6 @@ def test_a_large_video_is_linked_not_embedded(data, video, tmp_path):
     text = path.read_text()
     assert 'src="side_by_side.mp4"' in text and "too large to embed" in text
     assert "data:video/mp4" not in text
-
-
-@pytest.fixture(scope="module")
-def browser():
-    """Debian's chromium driven by Playwright (no `playwright install`: it downloads)."""
-    if not CHROMIUM.exists():
-        pytest.skip(f"no {CHROMIUM}: install Debian's chromium (apt-get install chromium)")
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        pytest.skip("playwright is not installed (pip install playwright; no `playwright "
-                    "install`: the test drives Debian's chromium)")
-    with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=str(CHROMIUM),
-                              args=["--no-sandbox", "--disable-gpu"])
-        try:
-            yield b
-        finally:
-            b.close()
 
 
 class Offline:

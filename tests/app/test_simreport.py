@@ -18,7 +18,6 @@ import pytest
 from app.pipeline.simreport import FORMAT, MAIN_JOINTS, SUMMARY_KEYS, SimReport, measure
 from tests.app.cli_runner import run_cli
 
-CHROMIUM = Path("/usr/bin/chromium")
 STYLE = "front_crawl"
 
 
@@ -125,24 +124,6 @@ def test_the_page_holds_everything(made):
     assert len(ids) == len(set(ids))
     for p in rep.phases:
         assert f"<th>{p}</th>" in text
-
-
-@pytest.fixture(scope="module")
-def browser():
-    if not CHROMIUM.exists():
-        pytest.skip(f"no {CHROMIUM}: install Debian's chromium (apt-get install chromium)")
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        pytest.skip("playwright is not installed (pip install playwright; no `playwright "
-                    "install`: the test drives Debian's chromium)")
-    with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=str(CHROMIUM),
-                              args=["--no-sandbox", "--disable-gpu"])
-        try:
-            yield b
-        finally:
-            b.close()
 
 
 def test_the_page_opens_offline_in_a_headless_browser(made, browser, tmp_path):
