@@ -184,3 +184,16 @@ def test_time_map_aligns_phase_fractions():
     got = time_map(co, cr, 0, np.array([0.0, 0.125, 0.25, 0.625, 1.0, 1.125, 2.5]))
     np.testing.assert_allclose(got[:6], [0.0, 0.3, 0.6, 0.9, 0.0, 0.3])
     assert np.isnan(got[6])
+
+
+@pytest.mark.slow
+def test_without_a_calibration_it_runs_in_the_image_plane_and_says_so(elbow_fault, tmp_path):
+    tmp, _, _, _ = elbow_fault
+    rep = analyze(tmp / "swim.mp4", "front_crawl", tmp_path / "o",
+                  tracks=tmp / "out" / "tracks.json", videos=False)
+    assert rep.warnings[0].startswith("no calibrated camera: angles are measured in the image "
+                                      "plane only")
+    assert rep.inputs["camera"] == {"calibrated": False}
+    assert rep.metrics["stroke_length_m"] is None and rep.metrics["speed_mps"] is None
+    assert rep.metrics["cycles"] >= 2
+    assert "entry" not in rep.phases  # no water line: entry and exit merge away
