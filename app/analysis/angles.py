@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.analysis.config import AnalysisConfig, AngleDef, Point
+from app.analysis.config import AnalysisConfig, AngleDef
+from app.analysis.signals import point
 from common.errors import StrokelabError
 
 
@@ -32,23 +33,11 @@ def swimming_sign(forward: np.ndarray) -> float:
     return 1.0 if np.median(f) >= 0 else -1.0
 
 
-def _point(points: np.ndarray, names: tuple[str, ...], p: Point) -> np.ndarray:
-    """[T,2] one point: a keypoint, or the mean of several (of those known: from the side the
-    hip centre is where the near hip is when the far one is hidden)."""
-    if isinstance(p, str):
-        return points[:, names.index(p)]
-    sel = points[:, [names.index(n) for n in p]]
-    known = np.isfinite(sel).all(axis=2, keepdims=True)
-    n = known.sum(axis=1)
-    with np.errstate(invalid="ignore"):
-        return np.where(n > 0, np.where(known, sel, 0.0).sum(axis=1) / n, np.nan)
-
-
 def swimmer_frame(pixels: np.ndarray, names: tuple[str, ...]) -> np.ndarray:
     """[T,K,2] image pixels (x right, y down) in the swimmer frame (x' forward, y' up): y
     flipped, x mirrored when the swimmer heads left in the image."""
     p = np.asarray(pixels, dtype=float) * np.array([1.0, -1.0])
-    forward = (_point(p, names, "head") - _point(p, names, ["l_hip", "r_hip"]))[:, 0]
+    forward = (point(p, names, "head") - point(p, names, ["l_hip", "r_hip"]))[:, 0]
     return p * np.array([swimming_sign(forward), 1.0])
 
 
@@ -56,14 +45,14 @@ def sagittal_frame(points_m: np.ndarray, names: tuple[str, ...]) -> np.ndarray:
     """[T,K,2] pool-frame keypoints [T,K,3] seen from the side of the lane: (x, z), x
     mirrored when the swimmer heads toward -x (the pool frame's x runs along the lane)."""
     p = np.asarray(points_m, dtype=float)[..., [0, 2]]
-    forward = (_point(p, names, "head") - _point(p, names, ["l_hip", "r_hip"]))[:, 0]
+    forward = (point(p, names, "head") - point(p, names, ["l_hip", "r_hip"]))[:, 0]
     return p * np.array([swimming_sign(forward), 1.0])
 
 
 def _direction(points: np.ndarray, names: tuple[str, ...], d) -> np.ndarray:
     if d == "water":
         return np.broadcast_to(np.array([1.0, 0.0]), (len(points), 2))
-    return _point(points, names, d[1]) - _point(points, names, d[0])
+    return point(points, names, d[1]) - point(points, names, d[0])
 
 
 def unwrap_deg(deg: np.ndarray) -> np.ndarray:

@@ -47,9 +47,15 @@ def smooth(x: np.ndarray, t: np.ndarray, window_s: float) -> np.ndarray:
 
 
 def point(points: np.ndarray, names: tuple[str, ...], name: str | list[str]) -> np.ndarray:
-    """[T,2] a keypoint, or the mean of several."""
-    idx = [names.index(name)] if isinstance(name, str) else [names.index(n) for n in name]
-    return points[:, idx].mean(axis=1)
+    """[T,D] a keypoint, or the mean of several, of those known in each frame (from the side
+    the hip centre is where the near hip is when the far one is hidden); NaN where none is."""
+    if isinstance(name, str):
+        return points[:, names.index(name)]
+    sel = points[:, [names.index(n) for n in name]]
+    known = np.isfinite(sel).all(axis=2, keepdims=True)
+    n = known.sum(axis=1)
+    with np.errstate(invalid="ignore"):
+        return np.where(n > 0, np.where(known, sel, 0.0).sum(axis=1) / n, np.nan)
 
 
 def trunk_length(points: np.ndarray, names: tuple[str, ...]) -> float:

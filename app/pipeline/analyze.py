@@ -235,7 +235,7 @@ def _confidence(track, config) -> dict[str, np.ndarray]:
     return out
 
 
-def _metrics(obs: Observed, cut, camera, placement) -> dict:
+def _metrics(obs: Observed, cut, camera, hidden: np.ndarray) -> dict:
     """Stroke rate per cycle, stroke count, kicks per cycle, left/right phase durations; with a
     calibrated camera, speed along the lane (the hip on the swimmer's plane), its variation
     within cycles, and stroke length."""
@@ -258,7 +258,8 @@ def _metrics(obs: Observed, cut, camera, placement) -> dict:
          "stroke_length_m": None, "speed_mps": None, "speed_cv": None,
          "breaths": None}
     if camera is not None and obs.lane_y_m is not None:
-        hips = point(obs.track.keypoints, obs.track.names, ["l_hip", "r_hip"])
+        seen = np.where(hidden[..., None], np.nan, obs.track.keypoints)  # the hips it sees
+        hips = point(seen, obs.track.names, ["l_hip", "r_hip"])
         ok = np.isfinite(hips).all(axis=1)
         x = np.full(len(t), np.nan)
         x[ok] = camera.backproject(hips[ok], Plane.lane_plane(obs.lane_y_m))[:, 0]
@@ -464,7 +465,7 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
         style_warning = _style_warning(obs, sty)
         if style_warning:
             warnings.append(style_warning)
-        metrics = _metrics(obs, al.cycles, cam, placement)
+        metrics = _metrics(obs, al.cycles, cam, hidden)
         metrics["fps"] = round(info.fps, 3)
         report(progress, "compare", 1, 1)
         # the per-frame table

@@ -10,7 +10,7 @@ import pytest
 from app.analysis.angles import sagittal_frame, swimmer_frame
 from app.analysis.cycles import cycles_at, stroke_period
 from app.analysis.events import crossings, detect_events
-from app.analysis.water import height_above_water_px
+from app.analysis.water import height_m, side_planes_y_m
 from common.paths import sample_configs_dir
 from vision.camera import load_camera
 
@@ -90,8 +90,7 @@ def test_through_a_side_camera_the_same_events(style, events):
     kp[..., 0] += (cam.position_m[0] - hips)[:, None]
     px = cam.project(kp.reshape(-1, 3)).reshape(len(kp), -1, 2)
     assert cam.in_frame(px.reshape(-1, 2)).all()
-    x_range = (float(kp[..., 0].min()) - 1, float(kp[..., 0].max()) + 1)
-    h = height_above_water_px(px, cam, -8.75, x_range)
+    h = height_m(px, cam, side_planes_y_m(names, -8.75, 1.0)) * 100.0  # cm, like pixels
     pts2 = swimmer_frame(px, names)
     period = stroke_period(tr.t, pts2, names)
     ev2 = detect_events(tr.t, pts2, names, period, height=h)
