@@ -162,8 +162,11 @@ def test_a_signal_during_render_leaves_no_temporary_file_and_no_ffmpeg(
         trajectory, tmp_path, sig, code, word):
     out = tmp_path / "v.mp4"
     env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[2])}
+    # the swimmer in view at 1280x720 and 60 fps: some 15 s of rendering, so the signal comes
+    # in the middle of it
     p = subprocess.Popen([sys.executable, "-m", "app", "render", str(trajectory), "--camera",
-                          str(SIDE), "--size", "640x360", "--out", str(out)],
+                          str(SIDE), "--size", "1280x720", "--fps", "60", "--at-camera",
+                          "--out", str(out)],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
                          cwd=tmp_path)
     deadline = time.monotonic() + 120
