@@ -229,6 +229,11 @@ def _summary(report: Report) -> str:
     nf = len(report.faults)
     cards.append(("Faults", str(nf), "beyond tolerance in ≥ half the cycles" if nf else
                   "none beyond tolerance", False))
+    return cards_html(cards)
+
+
+def cards_html(cards: list[tuple[str, str, str, bool]]) -> str:
+    """The summary cards: (label, value, note, small value) each, escaped."""
     out = ['<div class="cards">']
     for k, v, s, small in cards:
         out.append(f'<div class="card"><div class="k">{escape(k)}</div>'

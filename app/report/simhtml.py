@@ -181,13 +181,7 @@ def _cards(rep) -> str:
                   f"{rep.steady['cycles']} steady cycles", False))
     if rep.breathing:
         cards.append(("Breathing", rep.breathing.replace("_", " "), "", True))
-    out = ['<div class="cards">']
-    for k, v, s, small in cards:
-        out.append(f'<div class="card"><div class="k">{escape(k)}</div>'
-                   f'<div class="v{" small" if small else ""}">{escape(v)}</div>'
-                   + (f'<div class="s">{escape(s)}</div>' if s else "") + "</div>")
-    out.append("</div>")
-    return "".join(out)
+    return page.cards_html(cards)
 
 
 def _legend_sides() -> str:
