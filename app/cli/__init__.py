@@ -68,10 +68,15 @@ _register()
 
 
 @contextlib.contextmanager
-def signals_as_interrupted() -> Iterator[None]:
+def signals_as_interrupted(received: list[int] | None = None) -> Iterator[None]:
     """While inside, SIGINT and SIGTERM raise :class:`Interrupted` in the main thread, so that
-    either unwinds the same way: temporary files removed, child processes ended."""
+    either unwinds the same way: temporary files removed, child processes ended. Each signal's
+    number is appended to ``received``: a signal that lands inside a C call can come out as
+    that library's own error (ctypes turns it into ``ArgumentError: argument 7: Interrupted``),
+    and the caller still knows it was asked to stop."""
     def handler(signum, frame):
+        if received is not None:
+            received.append(signum)
         raise Interrupted(signum)
 
     old = {}
@@ -87,23 +92,20 @@ def signals_as_interrupted() -> Iterator[None]:
             signal.signal(sig, h)
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Run the CLI; returns the exit code (0 ok, 2 bad input, 130 interrupted, 143 terminated)."""
-    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+def _dispatch(argv: list[str] | None, received: list[int]) -> int:
+    """Run one command; every error meant for the user becomes one line and exit code 2, unless
+    a signal came first (then the error is the signal's doing: :func:`main` reports that)."""
     try:
-        with signals_as_interrupted():
-            rc = app(args=argv, standalone_mode=False)
+        rc = app(args=argv, standalone_mode=False)
         if isinstance(rc, int) and rc:  # a command's typer.Exit(code), returned, not raised
             return rc
     except (StrokelabError, FileNotFoundError) as e:
+        if received:
+            raise
         typer.echo(f"strokelab: error: {e}", err=True)
         return 2
     except typer.Exit as e:
         return e.exit_code
-    except Interrupted as e:
-        typer.echo(f"strokelab: {'terminated' if e.signum == signal.SIGTERM else 'interrupted'}",
-                   err=True)
-        return 128 + e.signum
     except typer.Abort as e:  # typer's answer to an EOFError: input ended unexpectedly
         typer.echo(f"strokelab: error: the input ended unexpectedly ({e.__cause__!r})",
                    err=True)
@@ -115,6 +117,27 @@ def main(argv: list[str] | None = None) -> int:
         show()
         return int(getattr(e, "exit_code", 2))
     return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the CLI; returns the exit code (0 ok, 2 bad input, 130 interrupted, 143 terminated).
+
+    A run that received SIGINT or SIGTERM ends with 128 + signal whatever the signal turned into
+    on its way up (an :class:`Interrupted`, or a C library's error wrapping it)."""
+    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    received: list[int] = []
+    try:
+        with signals_as_interrupted(received):
+            rc = _dispatch(argv, received)
+    except BaseException:
+        if not received:
+            raise
+    if received:
+        signum = received[0]
+        typer.echo(f"strokelab: {'terminated' if signum == signal.SIGTERM else 'interrupted'}",
+                   err=True)
+        return 128 + signum
+    return rc
 
 
 def run() -> None:

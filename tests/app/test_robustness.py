@@ -186,3 +186,29 @@ def test_a_signal_during_render_leaves_no_temporary_file_and_no_ffmpeg(
     assert not list(tmp_path.glob("*.tmp")) and not out.exists()
     time.sleep(0.2)
     assert not any(_alive(k) for k in ffmpeg), "ffmpeg is still running"
+
+
+def test_a_signal_inside_a_c_call_still_ends_with_the_signal_code(monkeypatch, capsys):
+    """A signal that lands while ctypes converts an argument comes out as ctypes' own
+    ``ArgumentError`` (as it did inside pyrender's glReadPixels); the CLI still exits 130 with
+    its one line, not 1 with a traceback."""
+    import ctypes
+
+    import app.cli as cli
+
+    class Arg:
+        @property
+        def _as_parameter_(self):
+            os.kill(os.getpid(), signal.SIGINT)  # the handler runs inside the conversion
+            time.sleep(0.1)
+            return 1
+
+    def command(args, standalone_mode):
+        ctypes.CDLL(None).abs(Arg())
+
+    with pytest.raises(ctypes.ArgumentError):  # what the signal turns into, unhandled
+        with cli.signals_as_interrupted():
+            command([], False)
+    monkeypatch.setattr(cli, "app", command)
+    assert cli.main([]) == 130
+    assert capsys.readouterr().err.strip().splitlines() == ["strokelab: interrupted"]
