@@ -3,6 +3,7 @@ event, stroke rate per cycle."""
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -13,7 +14,8 @@ from common.errors import StrokelabError
 
 def _autocorrelation(x: np.ndarray, max_lag: int) -> np.ndarray:
     """[max_lag + 1] normalised autocorrelation of ``x`` over the pairs where both samples are
-    known (gaps and a swimmer leaving the view only shorten the sums)."""
+    known (gaps and a swimmer leaving the view only shorten the sums); NaN at a lag ``k`` with
+    fewer than ``k`` such pairs (less than one period's worth of evidence for that period)."""
     ok = np.isfinite(x)
     v = np.where(ok, x - np.nanmean(x), 0.0)
     m = ok.astype(float)
@@ -21,7 +23,8 @@ def _autocorrelation(x: np.ndarray, max_lag: int) -> np.ndarray:
     out = np.zeros(max_lag + 1)
     for k in range(max_lag + 1):
         n = (m[: len(x) - k] * m[k:]).sum()
-        out[k] = (v[: len(x) - k] * v[k:]).sum() / n / var if n > 0 and var > 0 else np.nan
+        out[k] = (v[: len(x) - k] * v[k:]).sum() / n / var if n >= max(k, 1) and var > 0 \
+            else np.nan
     return out
 
 
@@ -51,19 +54,26 @@ def stroke_period(t: np.ndarray, points: np.ndarray, names: tuple[str, ...] | li
         raise StrokelabError(f"{t[-1] - t[0]:.1f} s of motion is too short to find a stroke "
                              f"period of {range_s[0]:g}-{range_s[1]:g} s; film at least two "
                              "full cycles")
-    acs = []
+    acs, known_s = [], 0.0
     for side in "lr":
         ahead = (point(points, names, f"{side}_wrist")[:, 0]
                  - point(points, names, f"{side}_shoulder")[:, 0])
         ahead = fill_short_gaps(ahead, t, 0.25)
-        if np.isfinite(ahead).sum() > hi:
+        known = int(np.isfinite(ahead).sum())
+        known_s = max(known_s, known * dt)
+        if known > 2 * lo:  # two of the shortest cycles, at least
             acs.append(_autocorrelation(ahead, hi + 1))
     if not acs:
-        raise StrokelabError("the hands and shoulders are not seen for long enough to find the "
-                             "stroke period")
-    ac = np.nanmean(acs, axis=0)
-    cand = [k for k in range(max(lo, 1), hi + 1)
-            if ac[k] >= ac[k - 1] and ac[k] >= ac[k + 1] and np.isfinite(ac[k])]
+        raise StrokelabError(f"a hand and its shoulder are seen together for {known_s:.1f} s "
+                             f"at most; the stroke period needs at least "
+                             f"{2 * range_s[0]:g} s of them (two cycles): film the swimmer "
+                             "longer, or from where the arms are in view")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # lags neither hand can measure
+        ac = np.nanmean(acs, axis=0)
+    with np.errstate(invalid="ignore"):
+        cand = [k for k in range(max(lo, 1), hi + 1)
+                if ac[k] >= ac[k - 1] and ac[k] >= ac[k + 1] and np.isfinite(ac[k])]
     if not cand:
         raise StrokelabError("no repeating stroke found in the hands' motion")
     best = max(ac[k] for k in cand)

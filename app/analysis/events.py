@@ -35,6 +35,24 @@ from app.analysis.signals import fill_short_gaps, point, smooth, trunk_length
 ARM_EVENTS = ("entry", "sweep_start", "deepest", "under_shoulder", "past_hip", "sweep_end",
               "exit")
 LEG_EVENTS = ("kick_down", "kick_up")
+_EVENT_WORDS = {"entry": "{hand} entry", "exit": "{hand} exit",
+                "sweep_start": "start of the {hand}'s backward sweep",
+                "sweep_end": "end of the {hand}'s backward sweep",
+                "deepest": "{hand}'s deepest point",
+                "under_shoulder": "{hand} passing the shoulder",
+                "past_hip": "{hand} passing the hip", "kick_down": "{leg}'s downbeat",
+                "kick_up": "{leg}'s upbeat"}
+
+
+def event_words(name: str) -> str:
+    """A sided event's name in words for the coach: ``l_entry`` -> ``left hand entry``,
+    ``r_sweep_end`` -> ``end of the right hand's backward sweep``."""
+    side, _, event = name.partition("_")
+    if side not in ("l", "r") or event not in _EVENT_WORDS:
+        raise ValueError(f"unknown event {name!r}: events are l_/r_ + one of "
+                         + ", ".join(_EVENT_WORDS))
+    s = "left" if side == "l" else "right"
+    return _EVENT_WORDS[event].format(hand=f"{s} hand", leg=f"{s} leg")
 
 
 @dataclass(frozen=True)

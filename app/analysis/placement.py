@@ -52,7 +52,25 @@ class FitSettings:
     lbfgs_iterations: int = 60  # per stage (two stages)
     ransac_threshold_trunk: float = 0.15  # image-plane fit: inlier residual, share of the trunk
     ransac_trials: int = 300
-    poor_fit_px: float = 8.0  # a warning when the fit's rms is above this
+    poor_fit_px: float = 8.0  # a warning when the trunk's rms (the placement's own error) is above
+    # The body is placed by its trunk (the head turns on the neck: a lifted head is technique
+    # too). The limbs are where a swimmer's technique departs from the reference, and at full
+    # weight a bent knee or a sitting hip pulls the fit into a wrong depth and heading that
+    # shrink the very difference the comparison measures.
+    trunk_keypoints: tuple[str, ...] = ("neck", "l_shoulder", "r_shoulder", "l_hip", "r_hip")
+    limb_weight: float = 0.25  # a limb point's weight in the fit, against a trunk point's 1
+    # Plausible ranges, free inside, steep outside (as costly as every point off by the Huber
+    # corner per ``range_soft_*`` beyond): a swimmer in a lane heads along it (10 degrees off
+    # crosses a 2.5 m lane in 14 m) and floats near the reference's depth. The placement has
+    # no pitch (a trunk inclined more than the reference's is a difference to report), and
+    # without the ranges the fit trades such a difference for a wrong pose: seen from the
+    # deck camera a body pitched 20-50 degrees is matched by a reference turned as many
+    # degrees across the lane, and at 50 degrees sunk 2.3 m (tests/app/test_placement.py).
+    # Inside the ranges nothing biases the fit.
+    depth_range_m: float = 0.3
+    heading_range_deg: float = 10.0
+    range_soft_m: float = 0.02
+    range_soft_deg: float = 1.0
 
 
 @dataclass
@@ -336,12 +354,15 @@ def _project(camera: Camera, points_m: np.ndarray, track: Track2D,
     return out
 
 
-def _rms(pixels: np.ndarray, track: Track2D) -> tuple[float, int]:
-    """RMS 2D residual length (px) over the observed points with a projected counterpart, and
-    their count."""
+def _rms(pixels: np.ndarray, track: Track2D, only: tuple[str, ...] | None = None
+         ) -> tuple[float, int]:
+    """RMS 2D residual length (px) over the observed points with a projected counterpart (of
+    the keypoints named in ``only``, all when None), and their count."""
     r = pixels - track.keypoints
     d2 = (r**2).sum(-1)
     use = np.isfinite(d2) & (track.scores > 0)
+    if only is not None:
+        use &= np.isin(np.asarray(track.names), only)[None, :]
     return (float(np.sqrt(d2[use].mean())) if use.any() else float("nan")), int(use.sum())
 
 
@@ -404,6 +425,8 @@ def place(ref: Trajectory, ref_t_s: np.ndarray, track: Track2D, camera: Camera |
     obs = track.keypoints[frames][:, k_obs]
     wts = np.where(np.isfinite(obs).all(-1), track.scores[frames][:, k_obs], 0.0)
     wts = np.clip(wts, 0.0, None)
+    trunk = np.isin(np.asarray(track.names)[k_obs], settings.trunk_keypoints)
+    wts = wts * np.where(trunk, 1.0, settings.limb_weight)
     if not (wts > 0).any():
         raise StrokelabError("no observed keypoint falls in a frame the time map covers: "
                              "nothing to fit the placement to")
@@ -421,7 +444,12 @@ def place(ref: Trajectory, ref_t_s: np.ndarray, track: Track2D, camera: Camera |
         # a point moved behind the camera costs as much as one 1000 px off (else a trial step
         # that hides the swimmer behind the lens would look like a perfect fit)
         rho = torch.where(front, rho, torch.full_like(rho, d * (1000.0 - 0.5 * d)))
-        return (w_t * rho).sum() / w_t.sum()
+        # the plausible ranges of depth and heading
+        p = theta * scale * mask
+        over_z = torch.relu(p[1].abs() - settings.depth_range_m) / settings.range_soft_m
+        over_yaw = (torch.relu(p[2].abs() - math.radians(settings.heading_range_deg))
+                    / math.radians(settings.range_soft_deg))
+        return (w_t * rho).sum() / w_t.sum() + 0.5 * d * d * (over_z ** 2 + over_yaw ** 2)
 
     # stage 1: the pose in space (dt held at 0); stage 2: all five
     for mask in (torch.tensor([1.0, 1, 1, 1, 0], dtype=DTYPE), torch.ones(5, dtype=DTYPE)):
@@ -449,14 +477,18 @@ def place(ref: Trajectory, ref_t_s: np.ndarray, track: Track2D, camera: Camera |
     px = _project(camera, placed.keypoints, track, names)
     _check_in_view(px, camera)
     rms, used = _rms(px, track)
+    trunk_rms, _ = _rms(px, track, settings.trunk_keypoints)
     params = {**rough.params, "lane_y_m": lane_fit, "depth_offset_m": dz,
               "heading_offset_deg": math.degrees(dyaw),
               "heading_deg": math.degrees(yaw0 + dyaw), "along_offset_m": dx,
-              "time_offset_s": dt, "points_used": float(used)}
+              "time_offset_s": dt, "points_used": float(used), "trunk_rms_px": trunk_rms}
     warnings = []
-    if rms > settings.poor_fit_px:
-        warnings.append(f"the reference fits the observed keypoints poorly (rms {rms:.1f} px "
-                        f"through camera {camera.name!r}): check the calibration and the track")
+    # the limbs' residual is the technique difference the comparison measures; the trunk's is
+    # the placement's own error
+    if trunk_rms > settings.poor_fit_px:
+        warnings.append(f"the reference's trunk fits the observed one poorly (rms "
+                        f"{trunk_rms:.1f} px through camera {camera.name!r}): check the "
+                        "calibration and the track")
     log.info("placement: lane %.3f m, dz %.3f m, yaw %+.2f deg, dx %.3f m, dt %+.3f s, "
              "rms %.2f px over %d points", lane_fit, dz, math.degrees(dyaw), dx, dt, rms, used)
     return Placement(placed, px, params, rms, True, warnings)

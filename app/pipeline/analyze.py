@@ -188,15 +188,18 @@ def _align(obs: Observed, ref, camera, style, track) -> Alignment:
     )
 
     ref_events = _reference_events(ref, camera, obs)
-    arms = "lr" if style.alternate else "l"
     # the time map follows the arm the camera sees best (a side camera sees the far arm
     # through the body for much of its pull); the left on a tie
     seen = {a: float(np.isfinite(obs.raw_px[:, [track.names.index(f"{a}_{k}")
                                                 for k in ("wrist", "elbow")]]).all(axis=2)
-                     .mean()) for a in arms}
-    timing = max(arms, key=lambda a: (round(seen[a], 1), a == "l"))
+                     .mean()) for a in "lr"}
+    timing = max("lr", key=lambda a: (round(seen[a], 1), a == "l"))
     plan = plan_phases(style.analysis_phases, obs.events, ref_events, arm=timing)
-    cuts = {a: cut_phases(obs.events, plan, a) for a in arms}
+    if not style.alternate:  # the arms move together: the one seen best times both
+        cut = cut_phases(obs.events, plan, timing)
+        cuts = {"l": cut, "r": cut}
+    else:
+        cuts = {a: cut_phases(obs.events, plan, a) for a in "lr"}
     derived = None
     if style.alternate:
         other = "r" if timing == "l" else "l"
@@ -467,6 +470,7 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
             warnings.append(style_warning)
         metrics = _metrics(obs, al.cycles, cam, hidden)
         metrics["fps"] = round(info.fps, 3)
+        metrics["cycle_event"] = f"{al.timing}_{al.anchor}"
         report(progress, "compare", 1, 1)
         # the per-frame table
         cyc, _, _ = al.cycles.label(track.t)

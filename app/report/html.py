@@ -368,6 +368,17 @@ def _inputs(report: Report) -> str:
     return f'<dl class="inputs">{"".join(rows)}</dl>'
 
 
+def _cycle_event_words(report: Report) -> str:
+    """The event the cycles start at, in words (``report.metrics["cycle_event"]``)."""
+    from app.analysis.events import event_words
+
+    name = report.metrics.get("cycle_event")
+    try:
+        return event_words(name) if name else "cycle start"
+    except ValueError:
+        return "cycle start"
+
+
 def render_html(report: Report, frames: FrameTable, out_dir: Path, *,
                 key_frames: dict[int, tuple[bytes, bytes]] | None = None,
                 videos: dict[str, Path] | None = None,
@@ -401,7 +412,8 @@ def render_html(report: Report, frames: FrameTable, out_dir: Path, *,
         f'<section id="faults"><h2>Faults, largest first</h2>{_faults(report, key_frames)}'
         "</section>",
         '<section id="angles"><h2>Angles through the cycle</h2><p class="note">Each angle '
-        "against the time through the stroke cycle (0–100 %, from one hand entry to the next), "
+        "against the time through the stroke cycle (0–100 %, from one "
+        f"{escape(_cycle_event_words(report))} to the next), "
         f"every cycle overlaid (up to {MAX_CYCLE_LINES}); the band around the reference is the "
         "tolerance. Arm angles of the right side carry the right arm's phases. An arm that "
         "turns the full circle leaves the plot at one edge and comes back at the other.</p>"

@@ -9,7 +9,9 @@ length without a calibrated camera) is None (``null`` in JSON), never NaN. Field
   ``style``, ``camera`` (with ``calibrated``), ``model``, ``reference`` (with ``simulated``:
   made from the style at the swimmer's own cycle, and the ``cycle_s`` it was made at),
   ``height_m``;
-- ``metrics``: ``frames``, ``fps``, ``duration_s``, ``cycles``, ``stroke_rate_cpm`` (mean),
+- ``metrics``: ``frames``, ``fps``, ``duration_s``, ``cycles``, ``cycle_event`` (the event
+  every cycle starts and ends at, e.g. ``l_sweep_end``: the steadiest of the arm the camera sees
+  best, on both sides), ``stroke_rate_cpm`` (mean),
   ``stroke_length_m``, ``speed_mps``, ``speed_cv`` (None uncalibrated), ``kicks_per_cycle``,
   ``symmetry`` (left/right phase durations), ``breaths``;
 - ``cycles``: one :class:`CycleRow` per complete cycle;

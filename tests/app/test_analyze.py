@@ -67,61 +67,147 @@ def exact_tracks(tmp_path, video, camera):
     return exact.save(tmp_path / "exact.tracks.json")
 
 
+# Injected faults: (style, the style file's joint, degrees added, in the key-poses of these
+# phases, the angle that must rank first (either side), its words). In alternating styles the
+# right arm mirrors the left's targets, so an l_ edit reaches both arms.
+FAULTS = {
+    "crawl_elbow_bent_in_the_pull": ("front_crawl", "l_elbow_flexion", 40.0, {"pull", "push"},
+                                     "elbow", "more bent"),
+    "fly_elbow_bent_in_the_pull": ("butterfly", "elbow_flexion", 40.0, {"pull", "push"},
+                                   "elbow", "more bent"),
+    "crawl_head_lifted": ("front_crawl", "neck_flexion", -25.0, None, "head", "lifted"),
+}
+_cases: dict[str, tuple] = {}
+
+
+def _fault_case(name: str, tmp_path_factory):
+    """(folder, the tracked analysis, the faulty swim, the direct measure): the faulty style
+    simulated, rendered, tracked with the marker model and analysed; and the same analysis on
+    the exact projection of the faulty swim (the difference measured directly between the two
+    trajectories' projected angles, cut into phases by the same detector). Once per module."""
+    if name not in _cases:
+        style, joint, delta, phases, _, _ = FAULTS[name]
+        tmp = tmp_path_factory.mktemp(name)
+        edited = edited_style(tmp, style, joint, delta, phases)
+        video, cam, model, swim = footage(tmp, edited)
+        videos = name == "crawl_elbow_bent_in_the_pull"  # every output, once
+        rep = analyze(video, style, tmp / "out", model=model, camera=cam, videos=videos)
+        direct = analyze(video, style, tmp / "direct", camera=cam, videos=False,
+                         tracks=exact_tracks(tmp, video, cam))
+        _cases[name] = (tmp, rep, swim, direct)
+    return _cases[name]
+
+
+@pytest.fixture(scope="module", params=list(FAULTS))
+def fault(request, tmp_path_factory):
+    return request.param, _fault_case(request.param, tmp_path_factory)
+
+
 @pytest.fixture(scope="module")
 def elbow_fault(tmp_path_factory):
-    """A crawl with the elbow bent 40 degrees more in the pull and push key-poses (both arms:
-    the right mirrors the left), analysed from its tracked footage and from its exact
-    projection."""
-    tmp = tmp_path_factory.mktemp("elbow")
-    style = edited_style(tmp, "front_crawl", "l_elbow_flexion", 40.0, {"pull", "push"})
-    video, cam, model, swim = footage(tmp, style)
-    rep = analyze(video, "front_crawl", tmp / "out", model=model, camera=cam)
-    direct = analyze(video, "front_crawl", tmp / "direct", camera=cam, videos=False,
-                     tracks=exact_tracks(tmp, video, cam))
-    return tmp, rep, swim, direct
+    """The crawl with the elbow bent 40 degrees more in the pull and push key-poses, with all
+    its outputs."""
+    return _fault_case("crawl_elbow_bent_in_the_pull", tmp_path_factory)
+
+
+def _direct(direct, joint: str, phase: str):
+    """The direct measure's fault for ``joint`` in any of ``phase``'s parts, or None."""
+    truth = {(f.joint, p): f for f in direct.faults for p in f.phase.split("+")}
+    return next((truth[(joint, p)] for p in phase.split("+") if (joint, p) in truth), None)
 
 
 @pytest.mark.slow
-def test_an_elbow_bent_in_the_pull_ranks_first(elbow_fault):
-    """The injected fault ranks first, on an elbow, more bent, in a phase where the direct
-    measure finds it, and as large as the direct measure within 5 degrees or 25%."""
-    tmp, rep, _, direct = elbow_fault
+def test_the_injected_fault_ranks_first(fault):
+    """The injected fault ranks first: on the edited angle, with the right sign and words, in
+    a phase where the direct measure finds it, which ranks the same angle first."""
+    name, (_, rep, _, direct) = fault
+    _, _, _, phases, angle, words = FAULTS[name]
     assert rep.faults, rep.warnings
     top = rep.faults[0]
-    assert top.joint in ("l_elbow", "r_elbow") and top.diff_deg > 0, top
-    assert top.text.startswith(("Left elbow", "Right elbow")) and "more bent" in top.text
-    truth = {(f.joint, p): f for f in direct.faults for p in f.phase.split("+")}
-    assert direct.faults[0].joint == top.joint  # the direct measure ranks it first too
-    match = [truth[(top.joint, p)] for p in top.phase.split("+") if (top.joint, p) in truth]
-    assert match, (top, direct.faults)
-    for name in ("report.json", "errors.csv", "frames.csv", "report.html", "reference.mp4",
-                 "side_by_side.mp4", "overlay.mp4"):
-        assert (tmp / "out" / name).is_file(), name
-    back = Report.load(tmp / "out" / "report.json")
-    assert back.faults[0].text == top.text and back.style == "front_crawl"
+    if phases is not None:  # in (one of) the phases whose key-poses were edited
+        assert phases & set(top.phase.split("+")), top
+    assert top.joint in (angle, f"l_{angle}", f"r_{angle}"), [f.text for f in rep.faults]
+    assert words in top.text, top.text
+    assert direct.faults and direct.faults[0].joint == top.joint, [f.text for f in direct.faults]
+    want = _direct(direct, top.joint, top.phase)
+    assert want is not None, (top, direct.faults)
+    assert np.sign(top.diff_deg) == np.sign(want.diff_deg)
 
 
 @pytest.mark.slow
-def test_the_fault_is_as_large_as_the_direct_measure(elbow_fault):
+def test_the_fault_is_as_large_as_the_direct_measure(fault):
     """Within 5 degrees or 25% (the larger) of the same difference measured directly."""
-    _, rep, _, direct = elbow_fault
+    _, (_, rep, _, direct) = fault
     top = rep.faults[0]
-    truth = {(f.joint, p): f for f in direct.faults for p in f.phase.split("+")}
-    want = next(truth[(top.joint, p)] for p in top.phase.split("+") if (top.joint, p) in truth)
+    want = _direct(direct, top.joint, top.phase)
     assert abs(top.diff_deg - want.diff_deg) <= max(5.0, 0.25 * abs(want.diff_deg)), (top, want)
 
 
 @pytest.mark.slow
+def test_every_output_is_written_and_reads_back(elbow_fault):
+    tmp, rep, _, _ = elbow_fault
+    for name in ("report.json", "errors.csv", "frames.csv", "report.html", "reference.mp4",
+                 "side_by_side.mp4", "overlay.mp4"):
+        assert (tmp / "out" / name).is_file(), name
+    back = Report.load(tmp / "out" / "report.json")
+    assert back.faults[0].text == rep.faults[0].text and back.style == "front_crawl"
+
+
+def true_events(swim):
+    """The events of the simulated swim itself: the same detector on its 3D keypoints seen
+    from the side, with their true heights above the water."""
+    from app.analysis.angles import sagittal_frame
+    from app.analysis.cycles import stroke_period
+    from app.analysis.events import detect_events
+
+    names = tuple(swim.keypoint_names)
+    pts = sagittal_frame(swim.keypoints, names)
+    return detect_events(swim.t, pts, names, stroke_period(swim.t, pts, names),
+                         height=swim.keypoints[..., 2])
+
+
+@pytest.mark.slow
 def test_cycles_and_rate_match_the_simulation(elbow_fault):
+    """Cycles counted exactly, each boundary within one frame of the swim's own event, the
+    mean stroke rate within 2% of the simulated cycle's, speed within 10% of the hips'."""
     _, rep, swim, _ = elbow_fault
     truth_cpm = 60.0 / swim.metadata["cycle_duration_s"]
-    assert rep.metrics["cycles"] >= 2
-    assert rep.metrics["stroke_rate_cpm"] == pytest.approx(truth_cpm, rel=0.05)
+    assert rep.metrics["stroke_rate_cpm"] == pytest.approx(truth_cpm, rel=0.02)
+    frame_s = 1.0 / rep.metrics["fps"]
+    true = true_events(swim)[rep.metrics["cycle_event"]]
+    bounds = np.array(sorted({c.start_s for c in rep.cycles} | {c.end_s for c in rep.cycles}))
+    err = np.array([np.min(np.abs(true - b)) for b in bounds])
+    assert err.max() <= frame_s, (rep.metrics["cycle_event"], bounds, true)
+    inside = true[(true >= bounds[0] - frame_s) & (true <= bounds[-1] + frame_s)]
+    assert rep.metrics["cycles"] == len(inside) - 1 >= 3, (bounds, inside)
     assert rep.metrics["stroke_length_m"] is not None  # calibrated camera
     hips = 0.5 * (swim.keypoint("l_hip") + swim.keypoint("r_hip"))[:, 0]
-    true = [(hips[b] - hips[a]) / (swim.t[b] - swim.t[a]) for a, b in
-            (np.searchsorted(swim.t, [c.start_s, c.end_s]) for c in rep.cycles)]
-    assert rep.metrics["speed_mps"] == pytest.approx(float(np.mean(true)), rel=0.1)
+    speeds = [(hips[b] - hips[a]) / (swim.t[b] - swim.t[a]) for a, b in
+              (np.searchsorted(swim.t, [c.start_s, c.end_s]) for c in rep.cycles)]
+    assert rep.metrics["speed_mps"] == pytest.approx(float(np.mean(speeds)), rel=0.1)
+
+
+@pytest.mark.slow
+def test_the_rate_holds_with_keypoints_dropped_and_noisy_scores(elbow_fault, tmp_path):
+    """A fifth of the keypoints lost and the scores jittered: the stroke rate within 5%."""
+    import dataclasses
+
+    from vision.track2d import Track2D
+
+    tmp, _, swim, _ = elbow_fault
+    track = Track2D.load(tmp / "out" / "tracks.json")
+    rng = np.random.default_rng(7)
+    drop = rng.random(track.scores.shape) < 0.2
+    scores = np.clip(track.scores + rng.normal(0.0, 0.15, track.scores.shape), 0.05, 1.0)
+    noisy = dataclasses.replace(
+        track, keypoints=np.where(drop[..., None], np.nan, track.keypoints),
+        scores=np.where(drop | (track.scores == 0), 0.0, scores),
+        interpolated=track.interpolated & ~drop)
+    rep = analyze(tmp / "swim.mp4", "front_crawl", tmp_path / "o", camera=tmp / "swim.camera.toml",
+                  tracks=noisy.save(tmp_path / "noisy.tracks.json"), videos=False)
+    truth_cpm = 60.0 / swim.metadata["cycle_duration_s"]
+    assert rep.metrics["stroke_rate_cpm"] == pytest.approx(truth_cpm, rel=0.05)
+    assert rep.metrics["cycles"] >= 3
 
 
 @pytest.mark.slow

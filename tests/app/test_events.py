@@ -11,6 +11,7 @@ from app.analysis.angles import sagittal_frame, swimmer_frame
 from app.analysis.cycles import cycles_at, stroke_period
 from app.analysis.events import crossings, detect_events
 from app.analysis.water import height_m, side_planes_y_m
+from common.errors import StrokelabError
 from common.paths import sample_configs_dir
 from vision.camera import load_camera
 
@@ -114,3 +115,19 @@ def test_crossings_need_hysteresis_and_dwell():
     dip[150:160] = -0.5  # under for 0.1 s in the middle of a high: not an entry
     dip[140:150] = 0.6
     assert len(crossings(t, dip, 0.05, True, dwell_s=0.2)) == 4
+
+
+def test_the_period_of_a_swimmer_in_view_for_a_few_cycles_only():
+    """A side window sees the swimmer for 3.6 s of a 12 s clip: the period is still found
+    (every lag needs one period's worth of pairs, not the longest period's)."""
+    t = np.arange(0, 12, 1 / 30)
+    names = ("l_shoulder", "l_wrist", "r_shoulder", "r_wrist")
+    pts = np.zeros((len(t), 4, 2))
+    pts[:, 1, 0] = 0.5 * np.cos(2 * np.pi * t / 1.3)
+    pts[:, 3, 0] = 0.5 * np.cos(2 * np.pi * (t / 1.3 + 0.5))
+    pts[(t < 4.0) | (t > 7.6)] = np.nan
+    assert stroke_period(t, pts, names) == pytest.approx(1.3, rel=0.01)
+    pts[t > 5.0] = np.nan  # 1 s: not two cycles
+    with pytest.raises(StrokelabError, match=r"seen together for 1\.0 s at most; the stroke "
+                                             r"period needs at least 1\.2 s"):
+        stroke_period(t, pts, names)

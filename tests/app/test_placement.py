@@ -170,6 +170,34 @@ def test_larger_offsets_and_frames_without_a_reference_time(ref, shift, yaw_deg)
     assert p.rms_px < 1.25 * math.sqrt(2) * NOISE_PX
 
 
+def test_a_swimmer_pitched_unlike_the_reference_does_not_sink_the_placement(ref):
+    """A swimmer whose body is inclined 30 degrees more than the reference's (legs sunk: a
+    technique difference the comparison must report, so the placement has no pitch): the fit
+    may not trade the difference for a reference sunk out of the water or turned across the
+    lane. It stays within the plausible ranges of FitSettings, and finds the lane."""
+    from app.analysis.placement import FitSettings
+
+    cam = load_camera(CAMS / "deck.toml")
+    track, ref_t, truth = film(ref, cam)
+    names = list(ref.keypoint_names)
+    hc = hips(truth, names)[:, None, :]
+    q = truth - hc
+    c, s = math.cos(math.radians(30.0)), math.sin(math.radians(30.0))  # head up, legs down
+    pitched = np.stack([c * q[..., 0] - s * q[..., 2], q[..., 1],
+                        s * q[..., 0] + c * q[..., 2]], axis=-1) + hc
+    px = cam.project(pitched.reshape(-1, 3)).reshape(track.keypoints.shape)
+    seen = np.isfinite(track.keypoints).all(-1) & cam.in_frame(px.reshape(-1, 2)).reshape(
+        track.scores.shape)
+    track = Track2D(track.t, np.where(seen[..., None], px, np.nan),
+                    np.where(seen, track.scores, 0.0), track.names, camera=cam.name)
+    got = place(ref, ref_t, track, cam).params
+    st = FitSettings()
+    assert (st.depth_range_m, st.heading_range_deg) == (0.3, 10.0)
+    assert abs(got["depth_offset_m"]) <= 0.32  # (unbounded: 0.15 m)
+    assert abs(got["heading_offset_deg"]) <= 11.0  # (unbounded: 29 degrees across the lane)
+    assert got["lane_y_m"] == pytest.approx(LANE_M, abs=0.3)
+
+
 def test_the_rough_placement_finds_lane_direction_and_progress(ref):
     cam = load_camera(CAMS / "deck.toml")
     track, ref_t, truth = film(ref, cam, direction=-1.0)
