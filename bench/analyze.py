@@ -192,6 +192,8 @@ def main() -> None:
           f"of frame x keypoint, the swim's own speed {clip['swim_speed_mps']:.2f} m/s, "
           f"stopped by {clip['stop_reason']}; found {rep.metrics['cycles']} cycles at "
           f"{rep.metrics['stroke_rate_cpm']} /min, {len(rep.faults)} faults)")
+    for f in rep.faults:  # the swimmer is the reference's own style: each is worth a look
+        print(f"  fault: {f.text}")
     print(f"{'analysis stage':26} {'s':>7} {'x clip':>7} {'share':>6}")
     for k, v in analysis.items():
         note = "  (the reference simulated; cached runs skip it)" if k == "swim" else ""
@@ -222,7 +224,8 @@ def main() -> None:
                  "swim_speed_mps": clip["swim_speed_mps"], "stop_reason": clip["stop_reason"],
                  "visible_fraction": clip["visible_fraction"]},
         "found": {"cycles": rep.metrics["cycles"], "stroke_rate_cpm":
-                  rep.metrics["stroke_rate_cpm"], "faults": len(rep.faults)},
+                  rep.metrics["stroke_rate_cpm"], "faults": len(rep.faults),
+                  "fault_texts": [f.text for f in rep.faults]},
         "analysis_s": analysis, "analysis_total_s": total, "analysis_ratio": ratio,
         "analysis_ratio_reference_cached": ratio_cached,
         "analysis_share": {k: v / total for k, v in analysis.items()},

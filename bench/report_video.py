@@ -8,7 +8,7 @@ app.analysis.angles; the reference is the same swim placed and time-warped onto 
 frames. Timed end to end, as the comparison runs them: decoding (prefetch threads), scaling,
 drawing, and H.264 encoding in the ffmpeg child, all on the machine's cores (2 here); the
 output files are written for real. Best of ``--repeats``. Target: >= 15 fps at 1280x720 for
-the side-by-side and the overlay (issue 10). Writes ``bench/results/report_video.json``.
+every one of the three (issue 10). Writes ``bench/results/report_video.json``.
 
     python bench/report_video.py [--seconds 10] [--repeats 2]
 """
@@ -116,9 +116,9 @@ def main() -> None:
     for r in rows:
         r["ms_per_frame"] = 1e3 / r["fps"]
         print(f"{r['video']:14} {r['size'][0]:>5}x{r['size'][1]:<4} {r['fps']:7.1f}")
-    slowest = min(r["fps"] for r in rows if r["video"] != "reference")
+    slowest = min(r["fps"] for r in rows)
     met = slowest >= TARGET_FPS
-    print(f"slowest of side_by_side and overlay: {slowest:.1f} fps, target >= {TARGET_FPS:g}: "
+    print(f"slowest of the three videos: {slowest:.1f} fps, target >= {TARGET_FPS:g}: "
           f"{'met' if met else 'NOT met'}")
     print(meter.line())
     RESULTS.parent.mkdir(parents=True, exist_ok=True)

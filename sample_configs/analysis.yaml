@@ -30,6 +30,16 @@ fault:
   # than this with the image plane cannot be measured from this view: it is marked, not judged.
   max_plane_tilt_deg: 60
 
+# Footage of another stroke than the style asked for gets a warning naming it
+# (app/analysis/stroke_kind.py) when the arms' timing differs from the reference's: the lag is
+# the share of the cycle from the left arm's end of the backward sweep to the right's (0
+# together, 0.5 alternating), measured on the observed swimmer and on the reference through the
+# same camera (the shipped styles: crawl 0.43-0.50, backstroke 0.42-0.50, butterfly 0.00-0.14,
+# breaststroke 0.00).
+style_check:
+  together_lag: 0.15
+  apart_lag: 0.35
+
 angles:
   l_shoulder:  # flexion: 0 arm along the trunk toward the feet, 90 arm pointing down to the
     # chest side (prone: toward the pool floor), 180 overhead, negative over the back

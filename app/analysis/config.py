@@ -53,11 +53,27 @@ class FaultRule(Strict):
     max_plane_tilt_deg: Annotated[float, Field(gt=0, le=90)]
 
 
+class StyleCheck(Strict):
+    """Thresholds of :mod:`app.analysis.stroke_kind` (see analysis.yaml)."""
+
+    together_lag: Annotated[float, Field(ge=0, le=0.5)]
+    apart_lag: Annotated[float, Field(ge=0, le=0.5)]
+
+    def check(self) -> None:
+        if self.together_lag >= self.apart_lag:
+            raise Invalid(("together_lag",), f"must be below apart_lag ({self.apart_lag:g})")
+
+
 class AnalysisConfig(Strict):
     fault: FaultRule
+    style_check: StyleCheck
     angles: dict[str, AngleDef] = Field(min_length=1)
 
     def check(self) -> None:
+        try:
+            self.style_check.check()
+        except Invalid as e:
+            raise Invalid(("style_check", *e.loc), e.message) from None
         for name, a in self.angles.items():
             try:
                 a.check()

@@ -168,6 +168,7 @@ class Alignment:
 
     plan: object
     cuts: dict
+    ref_events: object  # the reference's events, by the same detector through the camera
     timing: str
     derived: str | None
     ref_cycle: int
@@ -213,7 +214,7 @@ def _align(obs: Observed, ref, camera, style, track) -> Alignment:
     anchor = steadiest_event(timing, obs.events, ref_events)
     obs_anchor, ref_anchor = (anchor_cut(e, anchor, timing) for e in (obs.events, ref_events))
     rc = reference_cycle(ref_anchor)
-    return Alignment(plan, cuts, timing, derived, rc,
+    return Alignment(plan, cuts, ref_events, timing, derived, rc,
                      time_map(obs_anchor, ref_anchor, rc, track.t), anchor, obs_anchor)
 
 
@@ -283,25 +284,6 @@ def _metrics(obs: Observed, cut, camera, hidden: np.ndarray) -> dict:
     return m
 
 
-def _style_warning(obs: Observed, style) -> str | None:
-    """A warning when the footage's arm timing contradicts the style: alternating arms half a
-    cycle apart, or together."""
-    left, right = obs.events["l_sweep_end"], obs.events["r_sweep_end"]
-    if len(left) < 2 or len(right) < 2:
-        return None
-    lags = [((right[right > x] - x).min() / obs.period_s) % 1.0 for x in left
-            if (right > x).any()]
-    lag = float(np.median(np.minimum(lags, 1.0 - np.array(lags))))  # 0 together, 0.5 apart
-    alternate = bool(style.alternate)
-    if alternate and lag < 0.15:
-        return (f"the arms move together (half-cycle lag {lag:.2f}), not alternately: this "
-                f"footage looks like butterfly or breaststroke, not {style.name}")
-    if not alternate and lag > 0.35:
-        return (f"the arms alternate (lag {lag:.2f} of a cycle): this footage looks like front "
-                f"crawl or backstroke, not {style.name}")
-    return None
-
-
 def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
             tracks: Path | None = None, camera: Path | None = None,
             camera_name: str | None = None, reference: Path | None = None,
@@ -309,6 +291,7 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
             videos: bool = True, progress: Progress | None = None):
     """Compare the swimmer of ``video`` with the reference of ``style``; write the outputs in
     ``out`` and return the :class:`app.report.report.Report`."""
+    from app.analysis import stroke_kind
     from app.analysis.angles import joint_angles, swimmer_frame
     from app.analysis.compare import find_faults, phase_rows, summarize
     from app.analysis.config import AnalysisConfig
@@ -465,7 +448,11 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
         frames_idx = np.arange(len(track))
         faults = find_faults(summary, config, track.t, frames_idx, observed, reference_ang,
                              confidence, cuts)
-        style_warning = _style_warning(obs, sty)
+        # footage of another stroke: the arms' timing on both sides, by the same detector
+        style_warning = stroke_kind.mismatch(
+            stroke_kind.arm_lag(obs.events, obs.period_s),
+            stroke_kind.arm_lag(al.ref_events, al.ref_events.period_s), sty.name,
+            config.style_check)
         if style_warning:
             warnings.append(style_warning)
         metrics = _metrics(obs, al.cycles, cam, hidden)

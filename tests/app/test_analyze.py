@@ -211,6 +211,16 @@ def test_the_rate_holds_with_keypoints_dropped_and_noisy_scores(elbow_fault, tmp
 
 
 @pytest.mark.slow
+def test_footage_of_another_stroke_is_named(elbow_fault, tmp_path):
+    """The crawl's footage analysed as butterfly: the warning says what it looks like."""
+    tmp, _, _, _ = elbow_fault
+    rep = analyze(tmp / "swim.mp4", "butterfly", tmp_path / "o", camera=tmp / "swim.camera.toml",
+                  tracks=tmp / "out" / "tracks.json", videos=False)
+    assert any("this footage looks like front crawl or backstroke, not butterfly" in w
+               for w in rep.warnings), rep.warnings
+
+
+@pytest.mark.slow
 def test_a_clean_swimmer_is_clean(tmp_path):
     video, cam, model, _ = footage(tmp_path, "front_crawl", seconds=11.0)
     rep = analyze(video, "front_crawl", tmp_path / "out", model=model, camera=cam,

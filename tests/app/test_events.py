@@ -131,3 +131,33 @@ def test_the_period_of_a_swimmer_in_view_for_a_few_cycles_only():
     with pytest.raises(StrokelabError, match=r"seen together for 1\.0 s at most; the stroke "
                                              r"period needs at least 1\.2 s"):
         stroke_period(t, pts, names)
+
+
+def test_the_arms_timing_against_the_reference_names_the_other_strokes(edited_config):
+    """Alternating arms against a simultaneous reference (and the reverse) get a warning that
+    names the strokes they look like; the same timing on both sides none; a lag between the
+    thresholds, or one arm never seen, none either."""
+    from app.analysis.config import AnalysisConfig
+    from app.analysis.events import Events
+    from app.analysis.stroke_kind import arm_lag, mismatch
+
+    check = AnalysisConfig.load().style_check
+    left = np.arange(0.0, 10.0, 1.25)
+    apart = Events({"l_sweep_end": left, "r_sweep_end": left + 0.6}, period_s=1.25)
+    together = Events({"l_sweep_end": left, "r_sweep_end": left + 0.05}, period_s=1.25)
+    assert arm_lag(apart, 1.25) == pytest.approx(0.48)
+    assert arm_lag(together, 1.25) == pytest.approx(0.04)
+    w = mismatch(arm_lag(apart, 1.25), arm_lag(together, 1.25), "butterfly", check)
+    assert w == ("the arms move alternately (the right arm 0.48 of a cycle after the left; the "
+                 "butterfly reference: 0.04): this footage looks like front crawl or "
+                 "backstroke, not butterfly; analyse it with that style")
+    assert "looks like butterfly or breaststroke, not front_crawl" in mismatch(
+        0.04, 0.48, "front_crawl", check)
+    assert mismatch(0.48, 0.5, "front_crawl", check) is None
+    assert mismatch(0.25, 0.04, "butterfly", check) is None
+    one_arm = Events({"l_sweep_end": left, "r_sweep_end": np.array([])}, period_s=1.25)
+    assert arm_lag(one_arm, 1.25) is None and mismatch(None, 0.04, "butterfly", check) is None
+    path, line = edited_config("analysis.yaml", "together_lag: 0.15", "together_lag: 0.4")
+    with pytest.raises(StrokelabError, match=rf"analysis.yaml:{line}: style_check.together_lag: "
+                                             r"must be below apart_lag \(0.35\)"):
+        AnalysisConfig.load(path)
