@@ -5,8 +5,12 @@ Every frame of an observed cycle is matched to a reference frame (the phase alig
 angle's difference is taken frame by frame and averaged over the phase (circular means). A
 fault is a phase x angle whose difference goes beyond the angle's tolerance, the same way, in
 at least ``min_cycle_share`` of the cycles (``sample_configs/analysis.yaml``); faults are
-ranked by size against the tolerance times that share. Angles the view cannot measure are
-never faults.
+ranked by their size in degrees times that share: the tolerance decides what is a fault, not
+its rank. (Ranked by size over the tolerance, a fault's consequences outranked it: the crawl
+with elbows bent 40 degrees in the pull also swims 17 degrees flatter and 25 degrees more
+flexed at the hips in the push, real changes of its body's attitude, and the trunk's
+10-degree tolerance made 17 degrees count for more than the elbow's 32 over 20.) Angles the
+view cannot measure are never faults.
 """
 
 from __future__ import annotations
@@ -109,7 +113,7 @@ def find_faults(summary: list[PhaseSummary], config: AnalysisConfig, t: np.ndarr
                 or abs(s.diff_deg) <= a.tolerance_deg
                 or s.cycles_flagged < max(share * s.cycles, config.fault.min_cycles)):
             continue
-        score = abs(s.diff_deg) / a.tolerance_deg * s.cycles_flagged / s.cycles
+        score = abs(s.diff_deg) * s.cycles_flagged / s.cycles  # size x consistency
         cands.append((score, s))
     cands.sort(key=lambda x: -x[0])
     faults = []

@@ -284,31 +284,174 @@ def _metrics(obs: Observed, cut, camera, hidden: np.ndarray) -> dict:
     return m
 
 
+def _read_track(video: Path, info, model: Path | None, tracks: Path | None, out: Path,
+                written: list[Path], card, camera, camera_name, progress, warnings: list[str]):
+    """Step 1: the observed track, given (checked against the video) or made with the model
+    into ``out``. Returns (track, its path)."""
+    from vision.track2d import Track2D
+
+    if tracks is not None:
+        track = Track2D.load(tracks)
+        _check_tracks(track, info, tracks)
+        tracks_path = Path(tracks)
+    else:
+        from app.pipeline.track import run_track
+
+        tracks_path = out / "tracks.json"
+        written.append(tracks_path)
+        run_track(video, model, tracks_path, card=card, camera=camera, camera_name=camera_name,
+                  progress=progress)
+        track = Track2D.load(tracks_path)
+    seen = track.scores[track.scores > 0]
+    if seen.size == 0:
+        raise StrokelabError(f"{video}: the swimmer is never found in the track")
+    if float(np.mean(seen)) < LOW_SCORE:
+        warnings.append(f"the pose model's keypoint scores are low (mean {np.mean(seen):.2f}): "
+                        "angles may be unreliable")
+    return track, tracks_path
+
+
+def _fit(track, cam, ref_traj, sty, video: Path, progress: Progress | None):
+    """Steps 4 and 5: events, phases and the time map on both sides, and the reference placed
+    where the swimmer is. Returns (observed, alignment, placement, hidden [T,K]: the points not
+    to measure, hidden by the body from this camera or mistaken detections)."""
+    from app.analysis.placement import place
+    from app.analysis.signals import point
+    from app.analysis.view import hidden_keypoints
+
+    ref_hip_z = float(np.median(point(ref_traj.keypoints, tuple(ref_traj.keypoint_names),
+                                      ["l_hip", "r_hip"])[:, 2]))
+    obs = _observed(track, cam, ref_traj, ref_hip_z)
+    al = _align(obs, ref_traj, cam, sty, track)
+    if al.cycles.count < MIN_CYCLES:
+        n = al.cycles.count
+        raise StrokelabError(
+            f"{video}: {n} complete stroke cycle{'s' if n != 1 else ''} found in "
+            f"{track.t[-1]:.1f} s; the comparison needs at least {MIN_CYCLES}: film the "
+            f"swimmer for at least {(MIN_CYCLES + 1) * obs.period_s:.0f} s in view")
+    report(progress, "events", 1, 1)
+    report(progress, "placement", 0, 1)
+    placement = place(ref_traj, al.ref_t, track, cam)
+    fitted_lane = placement.params.get("lane_y_m")
+    if cam is not None and fitted_lane is not None \
+            and abs(fitted_lane - obs.lane_y_m) > LANE_REDO_M:
+        # the rough lane put the water line in the wrong place: cut again with the fit's
+        log.info("lane %.2f m, not %.2f m: events again", fitted_lane, obs.lane_y_m)
+        obs = _observed(track, cam, ref_traj, ref_hip_z, lane=fitted_lane)
+        al = _align(obs, ref_traj, cam, sty, track)
+        placement = place(ref_traj, al.ref_t, track, cam)
+    hidden = np.zeros(track.scores.shape, dtype=bool)
+    if cam is not None and placement.trajectory is not None:
+        # what the body hides from this camera the pose model can only guess: fit again
+        # without those points, and measure no angle from them
+        hidden = hidden_keypoints(placement.trajectory, cam)
+        seen_track = dataclasses.replace(track, scores=np.where(hidden, 0.0, track.scores))
+        placement = place(ref_traj, al.ref_t, seen_track, cam)
+        # and a point the model put farther from the placed body than any technique moves
+        # it is a mistaken detection (the far hip found on the near one): not measured
+        hidden |= _gross_errors(track, placement.pixels)
+    report(progress, "placement", 1, 1)
+    return obs, al, placement, hidden
+
+
+def _phase_warnings(al, cam) -> list[str]:
+    """What the coach must know about the phases: merged ones, a derived arm."""
+    out = []
+    if al.plan.merged:
+        why = ("without a calibrated camera the water line is unknown, so hand entry and "
+               "exit are not found" if cam is None else "their starting events were not found")
+        merged = " and ".join(al.plan.merged)
+        out.append(f"the {merged} phase{'s are' if len(al.plan.merged) > 1 else ' is'} merged "
+                   f"into the phase before: {why}")
+    if al.derived:
+        out.append(f"the {'left' if al.derived == 'l' else 'right'} arm is mostly hidden from "
+                   "this camera: its phases are taken half a cycle from the other arm's")
+    return out
+
+
+def _views(placement, cam, config, hidden: np.ndarray, al, track
+           ) -> tuple[dict[str, tuple[bool, float | None]], list[str]]:
+    """Per angle (measurable from this view, its plane's median tilt or None), and the
+    warnings naming those it is not: a plane turned away, or points the body hides."""
+    from app.analysis.view import measurability, seen_share
+
+    names = track.names
+    if placement.trajectory is None or cam is None:
+        return {n: (True, None) for n in config.angles}, []
+    view = measurability(placement.trajectory.keypoints, names, config, cam.position_m)
+    turned = [n for n, (ok, _) in view.items() if not ok]
+    in_cycles = al.cycles.label(track.t)[0] >= 0
+    behind = [n for n, a in config.angles.items() if view[n][0]
+              and seen_share(hidden, names, a, in_cycles) < MIN_SEEN_SHARE]
+    view.update({n: (False, view[n][1]) for n in behind})
+
+    def labels(angles: list[str]) -> str:
+        return ", ".join(config.angles[n].label for n in angles)
+
+    warnings = []
+    if turned:
+        warnings.append("not measurable from this view (their plane is turned away from the "
+                        "camera): " + labels(turned))
+    if behind:
+        warnings.append("not measurable from this view (the body hides them from the camera "
+                        "for most of the stroke): " + labels(behind))
+    return view, warnings
+
+
+def _frame_table(track, al, ref_traj, observed, reference_ang, reference_px):
+    """frames.csv: per observed frame its cycle, both arms' phase and fraction, the matched
+    reference frame, every angle on both sides and both sides' pixels."""
+    from app.report.frames import FrameTable
+
+    plan, cuts, ref_t = al.plan, al.cuts, al.ref_t
+    cyc, _, _ = al.cycles.label(track.t)
+    _, ph, frac = cuts["l"].label(track.t)
+    _, rph, rfrac = cuts.get("r", cuts["l"]).label(track.t)
+    ref_frame = np.full(len(track), -1)
+    okt = np.isfinite(ref_t)
+    ref_frame[okt] = np.clip(np.searchsorted(ref_traj.t, ref_t[okt]), 0, len(ref_traj) - 1)
+    return FrameTable(
+        frame=np.arange(len(track)), t=track.t, cycle=cyc,
+        phase=[plan.names[k] if k >= 0 else "" for k in ph], phase_fraction=frac,
+        r_phase=[plan.names[k] if k >= 0 else "" for k in rph], r_phase_fraction=rfrac,
+        ref_t=ref_t, ref_frame=ref_frame, observed=observed, reference=reference_ang,
+        names=tuple(track.names), obs_px=track.keypoints, ref_px=reference_px,
+        obs_score=track.scores)
+
+
+def _cycle_rows(cut, fps: float) -> list:
+    """One :class:`app.report.report.CycleRow` per complete cycle of ``cut``."""
+    from app.report.report import CycleRow
+
+    return [CycleRow(index=c, start_s=round(float(cut.starts[c, 0]), 4),
+                     end_s=round(float(cut.ends[c]), 4),
+                     start_frame=round(cut.starts[c, 0] * fps),
+                     end_frame=round(cut.ends[c] * fps),
+                     rate_cpm=round(60.0 / float(cut.ends[c] - cut.starts[c, 0]), 2))
+            for c in range(cut.count)]
+
+
 def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
             tracks: Path | None = None, camera: Path | None = None,
             camera_name: str | None = None, reference: Path | None = None,
             height_m: float | None = None, card: Path | None = None,
             videos: bool = True, progress: Progress | None = None):
     """Compare the swimmer of ``video`` with the reference of ``style``; write the outputs in
-    ``out`` and return the :class:`app.report.report.Report`."""
+    ``out`` and return the :class:`app.report.report.Report`. The steps are those of
+    docs/analysis.md ("The pipeline")."""
     from app.analysis import stroke_kind
     from app.analysis.angles import joint_angles, swimmer_frame
     from app.analysis.compare import find_faults, phase_rows, summarize
     from app.analysis.config import AnalysisConfig
     from app.analysis.cycles import stroke_period
-    from app.analysis.placement import place
-    from app.analysis.signals import point
-    from app.analysis.view import hidden_keypoints, measurability, seen_share
     from app.pipeline.outputs import output_folder
     from app.pipeline.reference import simulated_reference
-    from app.report.frames import FrameTable
-    from app.report.report import AngleInfo, CycleRow, Report
+    from app.report.report import AngleInfo, Report
     from sim.body import build_body
     from sim.config import SwimmerConfig
     from sim.style import load_style
     from sim.trajectory import Trajectory
     from vision.camera import load_camera
-    from vision.track2d import Track2D
     from vision.video import video_info
 
     start = time.perf_counter()
@@ -334,26 +477,10 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
     warnings: list[str] = []
     with output_folder(out, "analyze") as written:
         # 1. the observed track
-        if tracks is not None:
-            track = Track2D.load(tracks)
-            _check_tracks(track, info, tracks)
-            tracks_path = Path(tracks)
-        else:
-            from app.pipeline.track import run_track
-
-            tracks_path = out / "tracks.json"
-            written.append(tracks_path)
-            run_track(video, model, tracks_path, card=card, camera=camera,
-                      camera_name=camera_name, progress=progress)
-            track = Track2D.load(tracks_path)
-        seen = track.scores[track.scores > 0]
-        if seen.size == 0:
-            raise StrokelabError(f"{video}: the swimmer is never found in the track")
-        if float(np.mean(seen)) < LOW_SCORE:
-            warnings.append(f"the pose model's keypoint scores are low (mean "
-                            f"{np.mean(seen):.2f}): angles may be unreliable")
-        # 2. the observed strokes; 3. the reference at the swimmer's own cycle
-        report(progress, "events", 0, 3)
+        track, tracks_path = _read_track(video, info, model, tracks, out, written, card,
+                                         camera, camera_name, progress, warnings)
+        # 2. the stroke period; 3. the reference at the swimmer's own cycle
+        report(progress, "events", 0, 1)
         simulated = ref_traj is None
         if simulated:  # the swimmer's own cycle, from the points the model saw
             raw = np.where(track.interpolated[..., None], np.nan, track.keypoints)
@@ -362,54 +489,9 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
                                                      progress=progress)
         else:
             ref_path = Path(reference)
-        ref_hip_z = float(np.median(point(ref_traj.keypoints, tuple(ref_traj.keypoint_names),
-                                          ["l_hip", "r_hip"])[:, 2]))
-        obs = _observed(track, cam, ref_traj, ref_hip_z)
-        report(progress, "events", 1, 3)
-        # 4. events, phases, alignment
-        al = _align(obs, ref_traj, cam, sty, track)
-        if al.cycles.count < MIN_CYCLES:
-            n = al.cycles.count
-            raise StrokelabError(
-                f"{video}: {n} complete stroke cycle{'s' if n != 1 else ''} found in "
-                f"{track.t[-1]:.1f} s; the comparison needs at least {MIN_CYCLES}: film the "
-                f"swimmer for at least {(MIN_CYCLES + 1) * obs.period_s:.0f} s in view")
-        report(progress, "events", 3, 3)
-        # 5. the reference where the swimmer is
-        report(progress, "placement", 0, 1)
-        placement = place(ref_traj, al.ref_t, track, cam)
-        fitted_lane = placement.params.get("lane_y_m")
-        if cam is not None and fitted_lane is not None \
-                and abs(fitted_lane - obs.lane_y_m) > LANE_REDO_M:
-            # the rough lane put the water line in the wrong place: cut again with the fit's
-            log.info("lane %.2f m, not %.2f m: events again", fitted_lane, obs.lane_y_m)
-            obs = _observed(track, cam, ref_traj, ref_hip_z, lane=fitted_lane)
-            al = _align(obs, ref_traj, cam, sty, track)
-            placement = place(ref_traj, al.ref_t, track, cam)
-        hidden = np.zeros(track.scores.shape, dtype=bool)
-        if cam is not None and placement.trajectory is not None:
-            # what the body hides from this camera the pose model can only guess: fit again
-            # without those points, and measure no angle from them
-            hidden = hidden_keypoints(placement.trajectory, cam)
-            seen_track = dataclasses.replace(track, scores=np.where(hidden, 0.0, track.scores))
-            placement = place(ref_traj, al.ref_t, seen_track, cam)
-            # and a point the model put farther from the placed body than any technique moves
-            # it is a mistaken detection (the far hip found on the near one): not measured
-            hidden |= _gross_errors(track, placement.pixels)
-        plan, cuts, ref_t, rc = al.plan, al.cuts, al.ref_t, al.ref_cycle
-        if plan.merged:
-            why = ("without a calibrated camera the water line is unknown, so hand entry and "
-                   "exit are not found" if cam is None else "their starting events were not "
-                   "found")
-            merged = " and ".join(plan.merged)
-            warnings.append(f"the {merged} phase{'s are' if len(plan.merged) > 1 else ' is'} "
-                            f"merged into the phase before: {why}")
-        if al.derived:
-            warnings.append(f"the {'left' if al.derived == 'l' else 'right'} arm is mostly "
-                            "hidden from this camera: its phases are taken half a cycle from "
-                            "the other arm's")
-        warnings.extend(placement.warnings)
-        report(progress, "placement", 1, 1)
+        # 4. events, phases, alignment; 5. the reference where the swimmer is
+        obs, al, placement, hidden = _fit(track, cam, ref_traj, sty, video, progress)
+        warnings += _phase_warnings(al, cam) + placement.warnings
         # 6. angles, per phase, faults
         report(progress, "compare", 0, 1)
         supine = sty.orientation == "supine"
@@ -417,37 +499,17 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
         seen_px = np.where(hidden[..., None], np.nan, track.keypoints)
         observed = joint_angles(swimmer_frame(seen_px, names), names, config, supine)
         reference_px = placement.pixels
-        ref_ok = np.isfinite(reference_px).all(axis=2).any(axis=1)
         reference_ang = {k: np.full(len(track), np.nan) for k in observed}
-        if ref_ok.sum() > 2:
-            r = joint_angles(swimmer_frame(reference_px, names), names, config, supine)
-            reference_ang = r
+        if np.isfinite(reference_px).all(axis=2).any(axis=1).sum() > 2:
+            reference_ang = joint_angles(swimmer_frame(reference_px, names), names, config,
+                                         supine)
         confidence = _confidence(track, config)
-        if placement.trajectory is not None and cam is not None:
-            view = measurability(placement.trajectory.keypoints, names, config,
-                                 cam.position_m)
-            turned = [n for n, (ok, _) in view.items() if not ok]
-            in_cycles = al.cycles.label(track.t)[0] >= 0
-            behind = [n for n, a in config.angles.items() if view[n][0]
-                      and seen_share(hidden, names, a, in_cycles) < MIN_SEEN_SHARE]
-            view.update({n: (False, view[n][1]) for n in behind})
-        else:
-            view = {n: (True, None) for n in config.angles}
-            turned, behind = [], []
-        def labels(angles: list[str]) -> str:
-            return ", ".join(config.angles[n].label for n in angles)
-
-        if turned:
-            warnings.append("not measurable from this view (their plane is turned away from "
-                            "the camera): " + labels(turned))
-        if behind:
-            warnings.append("not measurable from this view (the body hides them from the "
-                            "camera for most of the stroke): " + labels(behind))
-        rows = phase_rows(track.t, observed, reference_ang, confidence, cuts, config)
+        view, view_warnings = _views(placement, cam, config, hidden, al, track)
+        warnings += view_warnings
+        rows = phase_rows(track.t, observed, reference_ang, confidence, al.cuts, config)
         summary = summarize(rows, config, {n: ok for n, (ok, _) in view.items()})
-        frames_idx = np.arange(len(track))
-        faults = find_faults(summary, config, track.t, frames_idx, observed, reference_ang,
-                             confidence, cuts)
+        faults = find_faults(summary, config, track.t, np.arange(len(track)), observed,
+                             reference_ang, confidence, al.cuts)
         # footage of another stroke: the arms' timing on both sides, by the same detector
         style_warning = stroke_kind.mismatch(
             stroke_kind.arm_lag(obs.events, obs.period_s),
@@ -459,29 +521,7 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
         metrics["fps"] = round(info.fps, 3)
         metrics["cycle_event"] = f"{al.timing}_{al.anchor}"
         report(progress, "compare", 1, 1)
-        # the per-frame table
-        cyc, _, _ = al.cycles.label(track.t)
-        _, ph, frac = cuts["l"].label(track.t)
-        rcut = cuts.get("r", cuts["l"])
-        _, rph, rfrac = rcut.label(track.t)
-        ref_frame = np.full(len(track), -1)
-        okt = np.isfinite(ref_t)
-        ref_frame[okt] = np.clip(np.searchsorted(ref_traj.t, ref_t[okt]), 0, len(ref_traj) - 1)
-        table = FrameTable(
-            frame=frames_idx, t=track.t, cycle=cyc,
-            phase=[plan.names[k] if k >= 0 else "" for k in ph], phase_fraction=frac,
-            r_phase=[plan.names[k] if k >= 0 else "" for k in rph], r_phase_fraction=rfrac,
-            ref_t=ref_t, ref_frame=ref_frame, observed=observed, reference=reference_ang,
-            names=tuple(names), obs_px=track.keypoints, ref_px=reference_px,
-            obs_score=track.scores)
-        fps = info.fps
-        cut = al.cycles
-        cycles = [CycleRow(index=c, start_s=round(float(cut.starts[c, 0]), 4),
-                           end_s=round(float(cut.ends[c]), 4),
-                           start_frame=round(cut.starts[c, 0] * fps),
-                           end_frame=round(cut.ends[c] * fps),
-                           rate_cpm=round(60.0 / float(cut.ends[c] - cut.starts[c, 0]), 2))
-                  for c in range(cut.count)]
+        table = _frame_table(track, al, ref_traj, observed, reference_ang, reference_px)
         if cam is None:
             warnings.insert(0, "no calibrated camera: angles are measured in the image plane "
                                "only, and stroke length and speed are not measured")
@@ -496,9 +536,9 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
                     "reference": _file(ref_path, simulated=simulated,
                                        cycle_s=round(float(ref_traj.metadata.get(
                                            "cycle_duration_s", np.nan)), 4),
-                                       reference_cycle=rc),
+                                       reference_cycle=al.ref_cycle),
                     "height_m": height_m},
-            metrics=metrics, cycles=cycles, phases=list(plan.names),
+            metrics=metrics, cycles=_cycle_rows(al.cycles, info.fps), phases=list(al.plan.names),
             angles={n: AngleInfo(config.angles[n].tolerance_deg, ok,
                                  None if tilt is None else round(tilt, 1),
                                  config.angles[n].range_deg, config.angles[n].arm)

@@ -291,3 +291,33 @@ def test_without_a_calibration_it_runs_in_the_image_plane_and_says_so(elbow_faul
     assert rep.metrics["stroke_length_m"] is None and rep.metrics["speed_mps"] is None
     assert rep.metrics["cycles"] >= 2
     assert "entry" not in rep.phases  # no water line: entry and exit merge away
+
+
+def test_faults_rank_by_size_and_consistency_not_by_tolerance():
+    """The tolerance decides what is a fault, the size in degrees times the share of cycles
+    its rank: a 32-degree elbow (tolerance 20) before a 17-degree trunk (tolerance 10); a
+    fault in half the cycles after a smaller one in all of them; within tolerance none."""
+    from app.analysis.compare import find_faults
+    from app.analysis.config import AnalysisConfig
+    from app.analysis.phases import PhaseCut, PhasePlan
+    from app.report.report import PhaseSummary
+
+    config = AnalysisConfig.load()
+    assert (config.angles["trunk"].tolerance_deg, config.angles["r_elbow"].tolerance_deg,
+            config.angles["l_hip"].tolerance_deg) == (10, 20, 15)
+
+    def row(joint, diff, flagged, cycles=4):
+        return PhaseSummary("pull", joint, 10.0 + diff, 2.0, 10.0, diff, cycles, flagged, 30,
+                            0.9, True)
+
+    summary = [row("trunk", -17.0, 4), row("r_elbow", 32.0, 4), row("l_hip", 20.0, 4),
+               row("l_knee", 36.0, 2), row("r_knee", 14.0, 4)]
+    t = np.arange(0.0, 4.0, 0.1)
+    plan = PhasePlan(("pull",), ("sweep_start",), ())
+    cuts = {"l": PhaseCut(plan, np.array([[0.0], [1.0], [2.0], [3.0]]),
+                          np.array([1.0, 2.0, 3.0, 3.99]))}
+    angles = {n: np.full(len(t), 10.0) for n in config.angles}
+    faults = find_faults(summary, config, t, np.arange(len(t)), angles, angles,
+                         {n: np.ones(len(t)) for n in config.angles}, cuts)
+    assert [f.joint for f in faults] == ["r_elbow", "l_hip", "l_knee", "trunk"]
+    assert [f.rank for f in faults] == [1, 2, 3, 4]
