@@ -116,6 +116,16 @@ class PhaseCut:
     def durations_s(self) -> np.ndarray:
         return self.ends - self.starts[:, 0]
 
+    def phase_shares(self) -> np.ndarray:
+        """[P] each phase's mean share of its cycle (0..1) over the cycles where both its
+        bounds were found (NaN where none)."""
+        bounds = np.concatenate([self.starts, self.ends[:, None]], axis=1)  # [C, P+1]
+        share = np.diff(bounds, axis=1) / self.durations_s()[:, None]
+        with np.errstate(invalid="ignore"):
+            ok = np.isfinite(share)
+            return np.where(ok.any(axis=0), np.nansum(np.where(ok, share, 0.0), axis=0)
+                            / np.maximum(ok.sum(axis=0), 1), np.nan)
+
 
 def cut_phases(events: Events, plan: PhasePlan, arm: str = "l") -> PhaseCut:
     """Cycles of ``arm`` cut at the plan's first event, each phase at the first of its events

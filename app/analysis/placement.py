@@ -60,15 +60,17 @@ class FitSettings:
     trunk_keypoints: tuple[str, ...] = ("neck", "l_shoulder", "r_shoulder", "l_hip", "r_hip")
     limb_weight: float = 0.25  # a limb point's weight in the fit, against a trunk point's 1
     # Plausible ranges, free inside, steep outside (as costly as every point off by the Huber
-    # corner per ``range_soft_*`` beyond): a swimmer in a lane heads along it (10 degrees off
-    # crosses a 2.5 m lane in 14 m) and floats near the reference's depth. The placement has
+    # corner per ``range_soft_*`` beyond): a swimmer in a lane heads along it (15 degrees off
+    # crosses a 2.5 m lane in 9 m) and floats near the reference's depth. The heading is the
+    # placed body's against the lane (the reference's own, which steers a few degrees either
+    # way, is taken out first). The placement has
     # no pitch (a trunk inclined more than the reference's is a difference to report), and
     # without the ranges the fit trades such a difference for a wrong pose: seen from the
     # deck camera a body pitched 20-50 degrees is matched by a reference turned as many
     # degrees across the lane, and at 50 degrees sunk 2.3 m (tests/app/test_placement.py).
     # Inside the ranges nothing biases the fit.
     depth_range_m: float = 0.3
-    heading_range_deg: float = 10.0
+    heading_range_deg: float = 15.0
     range_soft_m: float = 0.02
     range_soft_deg: float = 1.0
 
@@ -377,16 +379,36 @@ def place_rough(ref: Trajectory, ref_t_s: np.ndarray, track: Track2D,
     depth = float(np.nanmedian(_hip_centre(ref.keypoints, names)[:, 2]))
     lane = lane_y_m(camera, track, depth)
     path = hip_path(camera, track, lane, settings)
-    yaw0 = 0.0 if path.direction == ref_direction(ref) else math.pi
-    placed = place_rigid(resample(ref, ref_t, track.t), path.x_m, lane, 0.0, yaw0)
+    ref_at = resample(ref, ref_t, track.t)
+    # the reference's own heading over the shown frames (a simulated swimmer steers, a few
+    # degrees either way from cycle to cycle) is taken out: the placed body heads along the
+    # lane, and the fit's heading is the swimmer's against the lane
+    own = _body_yaw(ref_at, ref_direction(ref))
+    yaw0 = (0.0 if path.direction == ref_direction(ref) else math.pi) - own
+    placed = place_rigid(ref_at, path.x_m, lane, 0.0, yaw0)
     px = _project(camera, placed.keypoints, track, names)
     _check_in_view(px, camera)
     rms, _ = _rms(px, track)
     params = {"lane_y_m": lane, "rough_lane_y_m": lane, "hip_depth_m": depth,
-              "direction_x": path.direction, "heading_deg": math.degrees(yaw0),
-              "heading_offset_deg": 0.0, "depth_offset_m": 0.0, "along_offset_m": 0.0,
+              "direction_x": path.direction, "reference_heading_deg": math.degrees(own),
+              "heading_deg": math.degrees(yaw0), "heading_offset_deg": -math.degrees(own),
+              "body_heading_deg": 0.0, "depth_offset_m": 0.0, "along_offset_m": 0.0,
               "time_offset_s": 0.0}
     return Placement(placed, px, params, rms, True, [])
+
+
+def _body_yaw(ref_at: Trajectory, direction: float) -> float:
+    """The circular mean (rad) over the rows with known keypoints of the body axis's heading
+    (hip centre to neck, horizontal) from the reference's swimming direction along x
+    (``direction`` +1 or -1)."""
+    names = list(ref_at.keypoint_names)
+    axis = ref_at.keypoints[:, names.index("neck"), :2] - _hip_centre(ref_at.keypoints,
+                                                                      names)[:, :2]
+    ok = np.isfinite(axis).all(axis=1)
+    if not ok.any():
+        return 0.0
+    a = np.arctan2(direction * axis[ok, 1], direction * axis[ok, 0])
+    return float(np.arctan2(np.sin(a).mean(), np.cos(a).mean()))
 
 
 def _check_in_view(px: np.ndarray, camera: Camera) -> None:
@@ -479,7 +501,8 @@ def place(ref: Trajectory, ref_t_s: np.ndarray, track: Track2D, camera: Camera |
     rms, used = _rms(px, track)
     trunk_rms, _ = _rms(px, track, settings.trunk_keypoints)
     params = {**rough.params, "lane_y_m": lane_fit, "depth_offset_m": dz,
-              "heading_offset_deg": math.degrees(dyaw),
+              "heading_offset_deg": rough.params["heading_offset_deg"] + math.degrees(dyaw),
+              "body_heading_deg": math.degrees(dyaw),
               "heading_deg": math.degrees(yaw0 + dyaw), "along_offset_m": dx,
               "time_offset_s": dt, "points_used": float(used), "trunk_rms_px": trunk_rms}
     warnings = []
@@ -489,8 +512,9 @@ def place(ref: Trajectory, ref_t_s: np.ndarray, track: Track2D, camera: Camera |
         warnings.append(f"the reference's trunk fits the observed one poorly (rms "
                         f"{trunk_rms:.1f} px through camera {camera.name!r}): check the "
                         "calibration and the track")
-    log.info("placement: lane %.3f m, dz %.3f m, yaw %+.2f deg, dx %.3f m, dt %+.3f s, "
-             "rms %.2f px over %d points", lane_fit, dz, math.degrees(dyaw), dx, dt, rms, used)
+    log.info("placement: lane %.3f m, dz %.3f m, heading %+.2f deg from the lane, dx %.3f m, "
+             "dt %+.3f s, rms %.2f px over %d points", lane_fit, dz, math.degrees(dyaw), dx, dt,
+             rms, used)
     return Placement(placed, px, params, rms, True, warnings)
 
 

@@ -221,7 +221,8 @@ def _align(obs: Observed, ref, camera, style, track) -> Alignment:
 def _gross_errors(track, ref_px: np.ndarray) -> np.ndarray:
     """[T,K] observed keypoints more than GROSS_TRUNKS trunk lengths from the placed
     reference's: no difference of technique moves a joint that far from where the body is, a
-    wrong detection does."""
+    wrong detection does. (A tighter gate for the trunk's own points, 0.4, was tried: it left
+    out true points of the crawl, whose elbow fault then measured 21 degrees, not 24.)"""
     from app.analysis.signals import trunk_length
 
     d = np.linalg.norm(track.keypoints - ref_px, axis=2)
@@ -237,6 +238,19 @@ def _confidence(track, config) -> dict[str, np.ndarray]:
         idx = [track.names.index(n) for n in needs]
         out[name] = track.scores[:, idx].mean(axis=1)
     return out
+
+
+def _symmetry(al) -> dict | None:
+    """Left/right: each phase's share of the cycle (%) for each arm, cut at its own events;
+    None in simultaneous strokes, or when an arm's phases were derived from the other's."""
+    if al.derived or al.cuts["l"] is al.cuts["r"]:
+        return None
+    shares = {a: al.cuts[a].phase_shares() for a in "lr"}
+    return {name: {"left_pct": None if not np.isfinite(shares["l"][k])
+                   else round(100.0 * float(shares["l"][k]), 1),
+                   "right_pct": None if not np.isfinite(shares["r"][k])
+                   else round(100.0 * float(shares["r"][k]), 1)}
+            for k, name in enumerate(al.plan.names)}
 
 
 def _metrics(obs: Observed, cut, camera, hidden: np.ndarray) -> dict:
@@ -348,8 +362,14 @@ def _fit(track, cam, ref_traj, sty, video: Path, progress: Progress | None):
         seen_track = dataclasses.replace(track, scores=np.where(hidden, 0.0, track.scores))
         placement = place(ref_traj, al.ref_t, seen_track, cam)
         # and a point the model put farther from the placed body than any technique moves
-        # it is a mistaken detection (the far hip found on the near one): not measured
-        hidden |= _gross_errors(track, placement.pixels)
+        # it is a mistaken detection (the far hip found on the near one): not measured, and
+        # the fit made again without them (they pulled it: with a fifth of the points lost,
+        # the crawl's mistaken far hips turned the fitted heading 9 degrees)
+        gross = _gross_errors(track, placement.pixels)
+        if (gross & ~hidden).any():
+            hidden |= gross
+            seen_track = dataclasses.replace(track, scores=np.where(hidden, 0.0, track.scores))
+            placement = place(ref_traj, al.ref_t, seen_track, cam)
     report(progress, "placement", 1, 1)
     return obs, al, placement, hidden
 
@@ -520,6 +540,7 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
         metrics = _metrics(obs, al.cycles, cam, hidden)
         metrics["fps"] = round(info.fps, 3)
         metrics["cycle_event"] = f"{al.timing}_{al.anchor}"
+        metrics["symmetry"] = _symmetry(al)
         report(progress, "compare", 1, 1)
         table = _frame_table(track, al, ref_traj, observed, reference_ang, reference_px)
         if cam is None:

@@ -13,7 +13,10 @@ length without a calibrated camera) is None (``null`` in JSON), never NaN. Field
   every cycle starts and ends at, e.g. ``l_sweep_end``: the steadiest of the arm the camera sees
   best, on both sides), ``stroke_rate_cpm`` (mean),
   ``stroke_length_m``, ``speed_mps``, ``speed_cv`` (None uncalibrated), ``kicks_per_cycle``,
-  ``symmetry`` (left/right phase durations), ``breaths``;
+  ``symmetry`` (per phase, ``left_pct`` and ``right_pct``: its share of the cycle for each
+  arm, cut at that arm's own events; None in butterfly and breaststroke, or when one arm's
+  phases were derived from the other's), ``breaths`` (None: not measured, see
+  docs/analysis.md);
 - ``cycles``: one :class:`CycleRow` per complete cycle;
 - ``phases``: the style's phase names in cycle order; ``angles``: per angle, its tolerance and
   whether this view can measure it (:class:`AngleInfo`);

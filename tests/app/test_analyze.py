@@ -321,3 +321,15 @@ def test_faults_rank_by_size_and_consistency_not_by_tolerance():
                          {n: np.ones(len(t)) for n in config.angles}, cuts)
     assert [f.joint for f in faults] == ["r_elbow", "l_hip", "l_knee", "trunk"]
     assert [f.rank for f in faults] == [1, 2, 3, 4]
+
+
+def test_phase_shares_of_the_cycle_for_symmetry():
+    """Each phase's mean share of its cycle, over the cycles where both its bounds were
+    found: what metrics.symmetry compares between the arms."""
+    from app.analysis.phases import PhaseCut, PhasePlan
+
+    plan = PhasePlan(("pull", "push", "recovery"), ("sweep_start", "under_shoulder", "exit"),
+                     ())
+    cut = PhaseCut(plan, np.array([[0.0, 0.3, 0.6], [1.0, 1.2, 1.7], [2.0, np.nan, 2.6]]),
+                   np.array([1.0, 2.0, 3.0]))
+    np.testing.assert_allclose(cut.phase_shares(), [0.25, 0.4, (0.4 + 0.3 + 0.4) / 3])

@@ -192,9 +192,9 @@ def test_a_swimmer_pitched_unlike_the_reference_does_not_sink_the_placement(ref)
                     np.where(seen, track.scores, 0.0), track.names, camera=cam.name)
     got = place(ref, ref_t, track, cam).params
     st = FitSettings()
-    assert (st.depth_range_m, st.heading_range_deg) == (0.3, 10.0)
-    assert abs(got["depth_offset_m"]) <= 0.32  # (unbounded: 0.15 m)
-    assert abs(got["heading_offset_deg"]) <= 11.0  # (unbounded: 29 degrees across the lane)
+    assert (st.depth_range_m, st.heading_range_deg) == (0.3, 15.0)
+    assert abs(got["depth_offset_m"]) <= 0.32
+    assert abs(got["body_heading_deg"]) <= 16.0  # (unbounded: 29 degrees across the lane)
     assert got["lane_y_m"] == pytest.approx(LANE_M, abs=0.3)
 
 
@@ -202,7 +202,10 @@ def test_the_rough_placement_finds_lane_direction_and_progress(ref):
     cam = load_camera(CAMS / "deck.toml")
     track, ref_t, truth = film(ref, cam, direction=-1.0)
     r = place_rough(ref, ref_t, track, cam)
-    assert r.params["direction_x"] == -1.0 and r.params["heading_deg"] == 180.0
+    assert r.params["direction_x"] == -1.0
+    # turned round, and the reference's own heading taken out: its body along the lane
+    assert r.params["heading_deg"] == pytest.approx(180.0 - r.params["reference_heading_deg"])
+    assert r.params["body_heading_deg"] == 0.0
     assert r.params["lane_y_m"] == pytest.approx(LANE_M, abs=0.15)  # depth unknown: 10 cm off
     names = list(ref.keypoint_names)
     x_err = hips(r.trajectory.keypoints, names)[:, 0] - hips(truth, names)[:, 0]
