@@ -221,12 +221,32 @@ class Camera:
         """[N,2] pixels -> [N,3] pool points (m) where each pixel's ray meets ``plane``. For an
         ``air`` camera a ray that reaches the water before the plane refracts at z = 0 and
         goes on under water. NaN where the ray never meets the plane (parallel, behind)."""
+        return self._backproject(pixels, lambda o, d, rows: _ray_plane(o, d, plane), n_water)
+
+    def backproject_to_y(self, pixels: np.ndarray, y_m: np.ndarray,
+                         n_water: float = N_WATER) -> np.ndarray:
+        """[N,2] pixels -> [N,3] pool points (m) where each pixel's ray meets its own vertical
+        plane y = ``y_m[i]`` [N] (refracted at the surface as in :meth:`backproject`): points
+        each known to move in a plane of their own, such as a swimmer's hands."""
+        y = np.asarray(y_m, dtype=float).reshape(-1)
+
+        def t_of(o, d, rows):
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = (y[rows] - o[:, 1]) / d[:, 1]
+            return np.where((np.abs(d[:, 1]) > 1e-12) & (t > 0), t, np.nan)
+
+        return self._backproject(pixels, t_of, n_water)
+
+    def _backproject(self, pixels: np.ndarray, t_of, n_water: float) -> np.ndarray:
+        """The rays of ``pixels`` to where ``t_of(origins [M,3], directions [M,3], rows [M])``
+        says (ray parameters [M], NaN for none), the part under water refracted at z = 0."""
         origin, d = self.rays(pixels)
         o = np.broadcast_to(origin, d.shape)
+        rows = np.arange(len(d))
         if self.medium == "water":
-            return o + _ray_plane(o, d, plane)[:, None] * d
+            return o + t_of(o, d, rows)[:, None] * d
         self._eye_above_water()
-        t_plane = _ray_plane(o, d, plane)
+        t_plane = t_of(o, d, rows)
         with np.errstate(divide="ignore", invalid="ignore"):
             t_surf = np.where(d[:, 2] < 0, -origin[2] / d[:, 2], np.inf)
         in_air = np.isfinite(t_plane) & (t_plane <= t_surf * (1 + 1e-12))
@@ -236,7 +256,7 @@ class Camera:
             s = o[down] + t_surf[down, None] * d[down]
             s[:, 2] = 0.0
             d2 = refract(d[down], N_AIR, n_water)
-            out[down] = s + _ray_plane(s, d2, plane)[:, None] * d2
+            out[down] = s + t_of(s, d2, rows[down])[:, None] * d2
         return out
 
     def _eye_above_water(self) -> np.ndarray:

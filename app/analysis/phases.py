@@ -67,19 +67,39 @@ def plan_phases(style_phases: tuple[tuple[str, str], ...], *sides: Events,
         raise StrokelabError("none of the style's phase events ("
                              + ", ".join(e for _, e in style_phases)
                              + ") was found; is the swimmer in view for two full cycles?")
-    while True:
-        plan = _merged_plan(style_phases, keep)
-        if len(plan.names) == 1:
-            return plan
+    events = [e for _, e in style_phases]
+
+    def shares_of(plan: PhasePlan) -> np.ndarray:
+        """[P] the worse side's share of cycles with each phase's event in its place."""
         shares = np.ones(len(plan.names))
         for ev in sides:
             cut = cut_phases(ev, plan, arm)
             if cut.count:
                 shares = np.minimum(shares, np.isfinite(cut.starts).mean(axis=0))
-        worst = int(np.argmin(shares[1:])) + 1  # the cycle's own start always holds
+        return shares
+
+    while True:
+        plan = _merged_plan(style_phases, keep)
+        if len(plan.names) == 1:
+            return plan
+        shares = shares_of(plan)
+        worst = int(np.argmin(shares[1:])) + 1  # the cycle's own start holds by definition
         if shares[worst] >= min_share:
             return plan
-        keep[[e for _, e in style_phases].index(plan.events[worst])] = False
+        # an event out of place is out of order with the one before it: drop whichever of
+        # the two leaves the more consistent phases (two events that nearly coincide, such
+        # as a butterfly's hand entry and the start of its sweep, swap from cycle to cycle,
+        # and the one that starts the cycle is as likely the one to drop)
+        options = []
+        for k in (worst, worst - 1):
+            trial = list(keep)
+            trial[events.index(plan.events[k])] = False
+            if any(trial):
+                t_plan = _merged_plan(style_phases, trial)
+                t_shares = shares_of(t_plan)
+                options.append((float(t_shares[1:].min()) if len(t_shares) > 1 else 1.0,
+                                k == worst, trial))
+        keep = max(options, key=lambda o: (o[0], o[1]))[2]
 
 
 @dataclass(frozen=True)

@@ -18,15 +18,29 @@ def side_planes_y_m(names: tuple[str, ...] | list[str], lane_y_m: float, heading
 
 def height_m(pixels: np.ndarray, camera, planes_y_m: np.ndarray) -> np.ndarray:
     """[T,K] each keypoint's height above the water (m): where its pixel's ray (refracted at
-    the surface for an air camera) meets the vertical plane y = ``planes_y_m[k]`` [K] it moves
-    in. A hand off the lane's centre line has its own plane, so a camera above the water does
-    not see it sink or rise with its distance from that line. NaN where unknown."""
-    from vision.camera import Plane
-
+    the surface for an air camera) meets the vertical plane it moves in, y = ``planes_y_m``:
+    [K] one per keypoint (:func:`side_planes_y_m`), or [T,K] one per frame and keypoint (the
+    placed reference's own keypoints', :func:`reference_planes_y_m`). A hand off the lane's
+    centre line has its own plane, so a camera above the water does not see it sink or rise
+    with its distance from that line. NaN where unknown."""
     p = np.asarray(pixels, dtype=float)
-    out = np.full(p.shape[:2], np.nan)
-    for k, y in enumerate(planes_y_m):
-        ok = np.isfinite(p[:, k]).all(axis=1)
+    T, K = p.shape[:2]
+    planes = np.asarray(planes_y_m, dtype=float)
+    planes = np.broadcast_to(planes, (T, K)) if planes.ndim == 1 else planes
+    out = np.full((T, K), np.nan)
+    for k in range(K):
+        ok = np.isfinite(p[:, k]).all(axis=1) & np.isfinite(planes[:, k])
         if ok.any():
-            out[ok, k] = camera.backproject(p[ok, k], Plane.lane_plane(float(y)))[:, 2]
+            out[ok, k] = camera.backproject_to_y(p[ok, k], planes[ok, k])[:, 2]
     return out
+
+
+def reference_planes_y_m(placed_keypoints_m: np.ndarray, fallback_y_m: np.ndarray
+                         ) -> np.ndarray:
+    """[T,K] the plane each observed keypoint moves in, frame by frame: the pool y of the
+    placed reference's same keypoint ``placed_keypoints_m [T,K,3]`` (in the track's keypoint
+    order), ``fallback_y_m [K]`` where the reference is not placed. Through a camera high
+    above the water, a hand 0.4 m off its side plane reads 0.2 m too high or too low: enough
+    to miss every hand exit of the crawl through the deck camera."""
+    y = np.asarray(placed_keypoints_m, dtype=float)[..., 1]
+    return np.where(np.isfinite(y), y, np.asarray(fallback_y_m, dtype=float)[None, :])

@@ -40,7 +40,6 @@ MIN_CYCLES = 2
 LOW_SCORE = 0.5
 MIN_SEEN_SHARE = 0.6  # an angle whose points the body hides more often is not judged
 GROSS_TRUNKS = 1.0  # farther from the placed reference than this: a wrong detection
-LANE_REDO_M = 0.2  # a fitted lane this far from the rough one redraws the water line
 
 
 def sha256(path: Path) -> str:
@@ -97,13 +96,17 @@ def _heading_x(camera, track, lane: float) -> float:
     return 1.0 if np.polyfit(track.t[ok], x, 1)[0] >= 0 else -1.0
 
 
-def _heights(pixels, names, camera, lane: float, heading_x: float, px_per_m: float):
-    """[T,K] the keypoints' heights above the water, each on its own side's plane
-    (:func:`app.analysis.water.height_m`), in the pixels' scale (the detector's thresholds
-    are shares of the trunk as it is seen)."""
-    from app.analysis.water import height_m, side_planes_y_m
+def _heights(pixels, names, camera, lane: float, heading_x: float, px_per_m: float,
+             placed_m: np.ndarray | None = None):
+    """[T,K] the keypoints' heights above the water (:func:`app.analysis.water.height_m`), in
+    the pixels' scale (the detector's thresholds are shares of the trunk as it is seen): each
+    on the plane of the placed reference's same keypoint, frame by frame, when ``placed_m``
+    [T,K,3] (track order) is given, else on its own side's plane of the lane."""
+    from app.analysis.water import height_m, reference_planes_y_m, side_planes_y_m
 
     planes = side_planes_y_m(names, lane, heading_x)
+    if placed_m is not None:
+        planes = reference_planes_y_m(placed_m, planes)
     return height_m(pixels, camera, planes) * px_per_m
 
 
@@ -115,7 +118,10 @@ def _px_per_m(pts, names, ref) -> float:
                                                     tuple(ref.keypoint_names))
 
 
-def _observed(track, camera, ref, ref_hip_z_m: float, lane: float | None = None) -> Observed:
+def _observed(track, camera, ref, ref_hip_z_m: float, lane: float | None = None,
+              placed_m: np.ndarray | None = None) -> Observed:
+    """The observed swimmer's period and events; heights above the water on the lane's side
+    planes, or on the placed reference's keypoints' planes (``placed_m`` [T,K,3])."""
     from app.analysis.angles import swimmer_frame
     from app.analysis.cycles import stroke_period
     from app.analysis.events import detect_events
@@ -129,7 +135,8 @@ def _observed(track, camera, ref, ref_hip_z_m: float, lane: float | None = None)
     if camera is not None:
         lane = lane_y_m(camera, track, ref_hip_z_m) if lane is None else lane
         heading = _heading_x(camera, track, lane)
-        height = _heights(raw, names, camera, lane, heading, _px_per_m(pts, names, ref))
+        height = _heights(raw, names, camera, lane, heading, _px_per_m(pts, names, ref),
+                          placed_m)
     ev = detect_events(track.t, pts, names, period, height=height)
     return Observed(track, raw, period, ev, height, lane, heading)
 
@@ -156,7 +163,7 @@ def _reference_events(ref, camera, obs: Observed):
     kp[..., 1] = obs.lane_y_m + turn * (kp[..., 1] - hips[:, None, 1])
     px = camera.project(kp.reshape(-1, 3)).reshape(len(kp), -1, 2)
     pts = swimmer_frame(px, names)
-    h = _heights(px, names, camera, obs.lane_y_m, obs.heading_x, _px_per_m(pts, names, ref))
+    h = kp[..., 2] * _px_per_m(pts, names, ref)  # its own heights: known, not estimated
     return detect_events(ref.t, pts, names, stroke_period(ref.t, pts, names), height=h)
 
 
@@ -335,24 +342,32 @@ def _fit(track, cam, ref_traj, sty, video: Path, progress: Progress | None):
 
     ref_hip_z = float(np.median(point(ref_traj.keypoints, tuple(ref_traj.keypoint_names),
                                       ["l_hip", "r_hip"])[:, 2]))
+    def enough(obs, al) -> None:
+        if al.cycles.count < MIN_CYCLES:
+            n = al.cycles.count
+            raise StrokelabError(
+                f"{video}: {n} complete stroke cycle{'s' if n != 1 else ''} found in "
+                f"{track.t[-1]:.1f} s; the comparison needs at least {MIN_CYCLES}: film the "
+                f"swimmer for at least {(MIN_CYCLES + 1) * obs.period_s:.0f} s in view")
+
     obs = _observed(track, cam, ref_traj, ref_hip_z)
     al = _align(obs, ref_traj, cam, sty, track)
-    if al.cycles.count < MIN_CYCLES:
-        n = al.cycles.count
-        raise StrokelabError(
-            f"{video}: {n} complete stroke cycle{'s' if n != 1 else ''} found in "
-            f"{track.t[-1]:.1f} s; the comparison needs at least {MIN_CYCLES}: film the "
-            f"swimmer for at least {(MIN_CYCLES + 1) * obs.period_s:.0f} s in view")
+    enough(obs, al)
     report(progress, "events", 1, 1)
     report(progress, "placement", 0, 1)
     placement = place(ref_traj, al.ref_t, track, cam)
-    fitted_lane = placement.params.get("lane_y_m")
-    if cam is not None and fitted_lane is not None \
-            and abs(fitted_lane - obs.lane_y_m) > LANE_REDO_M:
-        # the rough lane put the water line in the wrong place: cut again with the fit's
-        log.info("lane %.2f m, not %.2f m: events again", fitted_lane, obs.lane_y_m)
-        obs = _observed(track, cam, ref_traj, ref_hip_z, lane=fitted_lane)
+    if cam is not None and placement.trajectory is not None:
+        # the heights above the water again, each keypoint on the plane the placed
+        # reference's moves in (the rough lane's side planes put a hand 0.4 m off them 0.2 m
+        # too high or low through the deck camera), and the events, phases and map with them
+        ref_names = list(placement.trajectory.keypoint_names)
+        idx = [ref_names.index(n) if n in ref_names else None for n in track.names]
+        placed_m = np.stack([placement.trajectory.keypoints[:, i] if i is not None
+                             else np.full((len(track), 3), np.nan) for i in idx], axis=1)
+        obs = _observed(track, cam, ref_traj, ref_hip_z, lane=placement.params["lane_y_m"],
+                        placed_m=placed_m)
         al = _align(obs, ref_traj, cam, sty, track)
+        enough(obs, al)
         placement = place(ref_traj, al.ref_t, track, cam)
     hidden = np.zeros(track.scores.shape, dtype=bool)
     if cam is not None and placement.trajectory is not None:

@@ -159,6 +159,25 @@ def test_project_backproject_round_trip(medium, plane_name, lens):
     assert np.allclose(plane.signed_distance(back), 0.0, atol=1e-9)
 
 
+@pytest.mark.parametrize("medium", ["air", "water"])
+def test_backproject_to_each_points_own_lane_plane(medium):
+    """Points on many vertical planes y = y_i, above and under the water, come back from
+    their pixels onto their own plane: the same as backproject() one plane at a time."""
+    cam = deck_camera() if medium == "air" else window_camera()
+    rng = np.random.default_rng(3)
+    n = 60
+    z = rng.uniform(-1.2, 0.5 if medium == "air" else -0.05, n)
+    pts = np.column_stack([rng.uniform(23.0, 27.0, n), rng.uniform(-0.6, 0.6, n), z])
+    px = cam.project(pts)
+    seen = cam.in_frame(px)
+    assert seen.sum() >= 30
+    back = cam.backproject_to_y(px[seen], pts[seen, 1])
+    assert np.max(np.linalg.norm(back - pts[seen], axis=1)) < 1e-6
+    one = np.array([cam.backproject(p[None], lane_plane(y))[0]
+                    for p, y in zip(px[seen], pts[seen, 1], strict=True)])
+    np.testing.assert_allclose(back, one, atol=1e-12)
+
+
 def test_backproject_misses_give_nan():
     cam = look_at("level", (1280, 720), 60.0, (0.0, -5.0, 2.0), (10.0, -5.0, 2.0), "air")
     # a level camera: the top image row looks above the horizon and never reaches the water;
