@@ -219,6 +219,9 @@ def _summary(report: Report) -> str:
     elif isinstance(breaths, dict) and breaths:
         cards.append(("Breaths", ", ".join(f"{escape(str(k))} {v}" for k, v in breaths.items()),
                       "", True))
+    elif "breaths" in m:
+        cards.append(("Breaths", "not measured", "breathing is not detected yet", True))
+    cards += _symmetry_card(m)
     dur = _fmt(m.get("duration_s"), 1)
     fps = _fmt(m.get("fps"), 0)
     frames = m.get("frames")
@@ -230,6 +233,22 @@ def _summary(report: Report) -> str:
     cards.append(("Faults", str(nf), "beyond tolerance in ≥ half the cycles" if nf else
                   "none beyond tolerance", False))
     return cards_html(cards)
+
+
+def _symmetry_card(m: dict) -> list[tuple[str, str, str, bool]]:
+    """Left/right: the phase whose share of the cycle differs most between the arms
+    (``metrics.symmetry``), or why it is not measured."""
+    sym = m.get("symmetry")
+    if "symmetry" not in m:
+        return []
+    pairs = [(abs(v["left_pct"] - v["right_pct"]), k, v) for k, v in (sym or {}).items()
+             if v.get("left_pct") is not None and v.get("right_pct") is not None]
+    if not pairs:
+        return [("Left / right", "not measured", "needs each arm's phases from its own "
+                 "events (alternating arms, both in view)", True)]
+    _, phase, v = max(pairs, key=lambda p: p[0])
+    return [("Left / right", f"{v['left_pct']:.0f} / {v['right_pct']:.0f} %",
+             f"of the cycle in the {escape(phase)}, where the arms differ most", True)]
 
 
 def cards_html(cards: list[tuple[str, str, str, bool]]) -> str:

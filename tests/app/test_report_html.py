@@ -415,3 +415,22 @@ def test_a_report_with_nothing_to_show_still_makes_a_page(data, tmp_path):
     one = dataclasses.replace(report, faults=report.faults[:1])
     text = write_html(one, frames, tmp_path, key_frames={}).read_text()
     assert "No key frame image" in text and "<img" not in text
+
+
+def test_left_right_symmetry_and_breaths_are_shown_or_said_not_measured(data, tmp_path):
+    """The summary names the phase whose share of the cycle differs most between the arms;
+    without symmetry or breaths it says "not measured", never leaves the figure out."""
+    from app.report.html import render_html
+
+    report, frames, _ = data
+    sym = {"pull": {"left_pct": 22.0, "right_pct": 23.1},
+           "push": {"left_pct": 14.2, "right_pct": 19.8},
+           "recovery": {"left_pct": None, "right_pct": 40.0}}
+    both = dataclasses.replace(report, metrics={**report.metrics, "symmetry": sym,
+                                                "breaths": None})
+    text = render_html(both, frames, tmp_path)
+    assert "14 / 20 %" in text and "of the cycle in the push, where the arms differ most" in text
+    assert "breathing is not detected yet" in text
+    none = dataclasses.replace(report, metrics={**report.metrics, "symmetry": None})
+    assert "needs each arm&#x27;s phases from its own events" in render_html(none, frames,
+                                                                            tmp_path)
