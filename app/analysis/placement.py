@@ -343,16 +343,25 @@ def _check_inputs(ref: Trajectory, ref_t_s: np.ndarray, track: Track2D) -> np.nd
     return ref_t
 
 
+def in_track_order(points: np.ndarray, ref_names, track_names) -> np.ndarray:
+    """[N,K_ref,D] the reference's points -> [N,K_track,D] in the track's keypoint order, NaN
+    for names the reference lacks."""
+    ref_names = list(ref_names)
+    out = np.full((points.shape[0], len(track_names), points.shape[2]), np.nan)
+    for k, name in enumerate(track_names):
+        if name in ref_names:
+            out[:, k] = points[:, ref_names.index(name)]
+    return out
+
+
 def _project(camera: Camera, points_m: np.ndarray, track: Track2D,
              ref_names: list[str]) -> np.ndarray:
     """[N,K_ref,3] pool points -> [N,K_track,2] pixels in the track's order (NaN for names the
     reference lacks, behind the camera, or where the points are NaN)."""
-    out = np.full((len(track), len(track.names), 2), np.nan)
-    for k, name in enumerate(track.names):
-        if name in ref_names:
-            p = points_m[:, ref_names.index(name)]
-            ok = np.isfinite(p).all(axis=1)
-            out[ok, k] = camera.project(p[ok])
+    pts = in_track_order(points_m, ref_names, track.names)
+    out = np.full((*pts.shape[:2], 2), np.nan)
+    ok = np.isfinite(pts).all(axis=2)
+    out[ok] = camera.project(pts[ok])
     return out
 
 

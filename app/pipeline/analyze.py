@@ -118,19 +118,24 @@ def _px_per_m(pts, names, ref) -> float:
                                                     tuple(ref.keypoint_names))
 
 
-def _observed(track, camera, ref, ref_hip_z_m: float, lane: float | None = None,
-              placed_m: np.ndarray | None = None) -> Observed:
-    """The observed swimmer's period and events; heights above the water on the lane's side
-    planes, or on the placed reference's keypoints' planes (``placed_m`` [T,K,3])."""
+def _raw_points(track) -> np.ndarray:
+    """[T,K,2] the points the pose model saw (gap-filled ones NaN): what periods and events
+    are measured on."""
+    return np.where(track.interpolated[..., None], np.nan, track.keypoints)
+
+
+def _observed(track, camera, ref, ref_hip_z_m: float, period: float,
+              lane: float | None = None, placed_m: np.ndarray | None = None) -> Observed:
+    """The observed swimmer's events, at stroke ``period`` (s); heights above the water on
+    the lane's side planes, or on the placed reference's keypoints' planes (``placed_m``
+    [T,K,3])."""
     from app.analysis.angles import swimmer_frame
-    from app.analysis.cycles import stroke_period
     from app.analysis.events import detect_events
     from app.analysis.placement import lane_y_m
 
-    raw = np.where(track.interpolated[..., None], np.nan, track.keypoints)
+    raw = _raw_points(track)
     names = track.names
     pts = swimmer_frame(raw, names)
-    period = stroke_period(track.t, pts, names)
     height = heading = None
     if camera is not None:
         lane = lane_y_m(camera, track, ref_hip_z_m) if lane is None else lane
@@ -332,11 +337,12 @@ def _read_track(video: Path, info, model: Path | None, tracks: Path | None, out:
     return track, tracks_path
 
 
-def _fit(track, cam, ref_traj, sty, video: Path, progress: Progress | None):
-    """Steps 4 and 5: events, phases and the time map on both sides, and the reference placed
-    where the swimmer is. Returns (observed, alignment, placement, hidden [T,K]: the points not
-    to measure, hidden by the body from this camera or mistaken detections)."""
-    from app.analysis.placement import place
+def _fit(track, cam, ref_traj, sty, video: Path, period: float, progress: Progress | None):
+    """Steps 4 and 5: events, phases and the time map on both sides (the observed swimmer's
+    at stroke ``period``, s), and the reference placed where the swimmer is. Returns
+    (observed, alignment, placement, hidden [T,K]: the points not to measure, hidden by the
+    body from this camera or mistaken detections)."""
+    from app.analysis.placement import in_track_order, place
     from app.analysis.signals import point
     from app.analysis.view import hidden_keypoints
 
@@ -350,7 +356,7 @@ def _fit(track, cam, ref_traj, sty, video: Path, progress: Progress | None):
                 f"{track.t[-1]:.1f} s; the comparison needs at least {MIN_CYCLES}: film the "
                 f"swimmer for at least {(MIN_CYCLES + 1) * obs.period_s:.0f} s in view")
 
-    obs = _observed(track, cam, ref_traj, ref_hip_z)
+    obs = _observed(track, cam, ref_traj, ref_hip_z, period)
     al = _align(obs, ref_traj, cam, sty, track)
     enough(obs, al)
     report(progress, "events", 1, 1)
@@ -360,12 +366,10 @@ def _fit(track, cam, ref_traj, sty, video: Path, progress: Progress | None):
         # the heights above the water again, each keypoint on the plane the placed
         # reference's moves in (the rough lane's side planes put a hand 0.4 m off them 0.2 m
         # too high or low through the deck camera), and the events, phases and map with them
-        ref_names = list(placement.trajectory.keypoint_names)
-        idx = [ref_names.index(n) if n in ref_names else None for n in track.names]
-        placed_m = np.stack([placement.trajectory.keypoints[:, i] if i is not None
-                             else np.full((len(track), 3), np.nan) for i in idx], axis=1)
-        obs = _observed(track, cam, ref_traj, ref_hip_z, lane=placement.params["lane_y_m"],
-                        placed_m=placed_m)
+        placed_m = in_track_order(placement.trajectory.keypoints,
+                                  placement.trajectory.keypoint_names, track.names)
+        obs = _observed(track, cam, ref_traj, ref_hip_z, period,
+                        lane=placement.params["lane_y_m"], placed_m=placed_m)
         al = _align(obs, ref_traj, cam, sty, track)
         enough(obs, al)
         placement = place(ref_traj, al.ref_t, track, cam)
@@ -516,16 +520,16 @@ def analyze(video: Path, style: str, out: Path, *, model: Path | None = None,
                                          camera, camera_name, progress, warnings)
         # 2. the stroke period; 3. the reference at the swimmer's own cycle
         report(progress, "events", 0, 1)
+        period = stroke_period(track.t, swimmer_frame(_raw_points(track), track.names),
+                               track.names)
         simulated = ref_traj is None
-        if simulated:  # the swimmer's own cycle, from the points the model saw
-            raw = np.where(track.interpolated[..., None], np.nan, track.keypoints)
-            period = stroke_period(track.t, swimmer_frame(raw, track.names), track.names)
+        if simulated:  # the swimmer's own cycle
             ref_traj, ref_path = simulated_reference(sty.source, period, height_m,
                                                      progress=progress)
         else:
             ref_path = Path(reference)
         # 4. events, phases, alignment; 5. the reference where the swimmer is
-        obs, al, placement, hidden = _fit(track, cam, ref_traj, sty, video, progress)
+        obs, al, placement, hidden = _fit(track, cam, ref_traj, sty, video, period, progress)
         warnings += _phase_warnings(al, cam) + placement.warnings
         # 6. angles, per phase, faults
         report(progress, "compare", 0, 1)
