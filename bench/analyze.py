@@ -34,18 +34,16 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import importlib
-import json
 import os
-import platform
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 import yaml
+from record import write_results
 from steal import StealMeter
 
-from common.files import atomic_write_text
 from common.paths import sample_configs_dir
 
 RESULTS = Path(__file__).resolve().parent / "results" / "analyze.json"
@@ -211,29 +209,26 @@ def main() -> None:
           f"{import_s:.1f} s; 'other' is the per-frame table, frames.csv, errors.csv and the "
           f"steps between stages)")
     print(meter.line())
-    RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(RESULTS, json.dumps({
-        "command": f"python bench/analyze.py --seconds {args.seconds:g} --creep {args.creep:g} "
-                   f"--repeats {args.repeats}",
-        "machine": platform.machine(), "cpus": os.cpu_count(),
-        "clip": {"duration_s": dur, "frames": T, "size": list(SIZE), "fps": FPS,
+    write_results(
+        RESULTS, f"python bench/analyze.py --seconds {args.seconds:g} --creep {args.creep:g} "
+                 f"--repeats {args.repeats}",
+        clip={"duration_s": dur, "frames": T, "size": list(SIZE), "fps": FPS,
                  "what": f"front crawl simulated {args.seconds:g} s in a {POOL_M:g} m pool, "
                          f"forward progress removed but {args.creep:g} m/s (a flume), "
                          "rendered through sample camera deck at_camera; tracks = the render's "
                          "truth track",
                  "swim_speed_mps": clip["swim_speed_mps"], "stop_reason": clip["stop_reason"],
                  "visible_fraction": clip["visible_fraction"]},
-        "found": {"cycles": rep.metrics["cycles"], "stroke_rate_cpm":
+        found={"cycles": rep.metrics["cycles"], "stroke_rate_cpm":
                   rep.metrics["stroke_rate_cpm"], "faults": len(rep.faults),
                   "fault_texts": [f.text for f in rep.faults]},
-        "analysis_s": analysis, "analysis_total_s": total, "analysis_ratio": ratio,
-        "analysis_ratio_reference_cached": ratio_cached,
-        "analysis_share": {k: v / total for k, v in analysis.items()},
-        "videos": videos, "imports_s_not_counted": import_s, "runs_total_s": [r[1] for r in runs],
-        "target_ratio": TARGET_RATIO, "target_fps_1280x720": TARGET_FPS,
-        "ratio_target_met": ratio_met, "fps_target_met": fps_met,
-        "cpu_steal_fraction": meter.fraction}, indent=2) + "\n")
-    print(f"wrote {RESULTS}")
+        analysis_s=analysis, analysis_total_s=total, analysis_ratio=ratio,
+        analysis_ratio_reference_cached=ratio_cached,
+        analysis_share={k: v / total for k, v in analysis.items()},
+        videos=videos, imports_s_not_counted=import_s, runs_total_s=[r[1] for r in runs],
+        target_ratio=TARGET_RATIO, target_fps_1280x720=TARGET_FPS,
+        ratio_target_met=ratio_met, fps_target_met=fps_met,
+        cpu_steal_fraction=meter.fraction)
 
 
 if __name__ == "__main__":

@@ -13,14 +13,13 @@ single-threaded.
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import platform
 import time
 from pathlib import Path
 
 import mujoco
 import numpy as np
+from record import write_results
 
 from sim.body import build_body
 from sim.config import SwimmerConfig, WaterConfig
@@ -108,16 +107,9 @@ def main() -> None:
                   f"{row['realtime_factor']:8.1f} {row['bare_realtime_factor']:9.1f} "
                   f"{row['step_us']:8.1f} {row['bare_step_us']:8.1f} "
                   f"{row['cost_ratio_to_bare']:6.2f}")
-    RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    tmp = RESULTS.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps({
-        "command": "python bench/fluid.py " + " ".join(
-            f"--{k} {' '.join(map(str, v)) if isinstance(v, list) else v}"
-            for k, v in vars(args).items()),
-        "timestep_s": base.timestep_s, "machine": platform.machine(),
-        "cpus": os.cpu_count(), "rows": rows}, indent=2) + "\n")
-    os.replace(tmp, RESULTS)
-    print(f"wrote {RESULTS}")
+    write_results(RESULTS, "python bench/fluid.py " + " ".join(
+        f"--{k} {' '.join(map(str, v)) if isinstance(v, list) else v}"
+        for k, v in vars(args).items()), timestep_s=base.timestep_s, rows=rows)
 
 
 if __name__ == "__main__":

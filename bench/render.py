@@ -15,16 +15,14 @@ Writes ``bench/results/render.json``.
 from __future__ import annotations
 
 import argparse
-import json
 import os
-import platform
 import time
 from pathlib import Path
 
 import numpy as np
+from record import write_results
 from steal import StealMeter
 
-from common.files import atomic_write_text
 from common.paths import sample_configs_dir
 from sim.swim import SwimConfig, simulate
 from vision.camera import load_camera
@@ -80,14 +78,10 @@ def main() -> None:
     print(f"slowest at 1280x720: {min(hd):.1f} fps, target >= {TARGET_FPS:g}: "
           f"{'met' if met else 'NOT met'}")
     print(meter.line())
-    RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(RESULTS, json.dumps({
-        "command": f"python bench/render.py --frames {args.frames} --repeats {args.repeats}",
-        "machine": platform.machine(), "cpus": os.cpu_count(),
-        "multisample": cfg.multisample, "cpu_steal_fraction": meter.fraction, "rows": rows,
-        "target_fps_1280x720": TARGET_FPS,
-        "target_met": met}, indent=2) + "\n")
-    print(f"wrote {RESULTS}")
+    write_results(RESULTS,
+                  f"python bench/render.py --frames {args.frames} --repeats {args.repeats}",
+                  multisample=cfg.multisample, cpu_steal_fraction=meter.fraction, rows=rows,
+                  target_fps_1280x720=TARGET_FPS, target_met=met)
 
 
 if __name__ == "__main__":

@@ -17,14 +17,13 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import os
-import platform
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
+from record import write_results
 from steal import StealMeter
 
 from app.analysis.angles import joint_angles, swimmer_frame
@@ -37,7 +36,6 @@ from app.report.video import (
     side_by_side_layout,
     side_by_side_video,
 )
-from common.files import atomic_write_text
 from common.paths import sample_configs_dir
 from sim.swim import SwimConfig, simulate
 from vision.camera import load_camera
@@ -121,14 +119,11 @@ def main() -> None:
     print(f"slowest of the three videos: {slowest:.1f} fps, target >= {TARGET_FPS:g}: "
           f"{'met' if met else 'NOT met'}")
     print(meter.line())
-    RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(RESULTS, json.dumps({
-        "command": f"python bench/report_video.py --seconds {args.seconds:g} "
-                   f"--repeats {args.repeats}",
-        "machine": platform.machine(), "cpus": os.cpu_count(), "frames": T,
-        "input_size": list(SIZE), "input_fps": FPS, "cpu_steal_fraction": meter.fraction,
-        "rows": rows, "target_fps_1280x720": TARGET_FPS, "target_met": met}, indent=2) + "\n")
-    print(f"wrote {RESULTS}")
+    write_results(RESULTS, f"python bench/report_video.py --seconds {args.seconds:g} "
+                           f"--repeats {args.repeats}",
+                  frames=T, input_size=list(SIZE), input_fps=FPS,
+                  cpu_steal_fraction=meter.fraction, rows=rows, target_fps_1280x720=TARGET_FPS,
+                  target_met=met)
 
 
 if __name__ == "__main__":

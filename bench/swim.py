@@ -7,11 +7,10 @@ and 10 (``make bench``). Writes ``bench/results/swim.json``.
 from __future__ import annotations
 
 import argparse
-import json
-import os
-import platform
 import time
 from pathlib import Path
+
+from record import write_results
 
 from sim.style import available_styles
 from sim.swim import SwimConfig, simulate
@@ -41,14 +40,8 @@ def main() -> None:
             rows.append(row)
             print(f"{style:14} {v:3d} {row['realtime_factor']:7.1f} {wall:7.2f} "
                   f"{row['mean_speed_mps']:9.2f}")
-    RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    tmp = RESULTS.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps({"command": f"python bench/swim.py --seconds {args.seconds} "
-                                          f"--voxels {' '.join(map(str, args.voxels))}",
-                               "machine": platform.machine(), "cpus": os.cpu_count(),
-                               "rows": rows}, indent=2) + "\n")
-    os.replace(tmp, RESULTS)
-    print(f"wrote {RESULTS}")
+    write_results(RESULTS, f"python bench/swim.py --seconds {args.seconds} "
+                           f"--voxels {' '.join(map(str, args.voxels))}", rows=rows)
 
 
 if __name__ == "__main__":

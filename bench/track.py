@@ -20,9 +20,7 @@ Target: the sum <= 5 ms per frame. Prints a table, writes ``bench/results/track.
 from __future__ import annotations
 
 import argparse
-import json
 import os
-import platform
 import tempfile
 import time
 from pathlib import Path
@@ -30,9 +28,9 @@ from pathlib import Path
 import cv2
 import numpy as np
 import onnx
+from record import write_results
 from steal import StealMeter
 
-from common.files import atomic_write_text
 from vision.keypoints import SKELETON
 from vision.person import PersonPose
 from vision.pose import load_model
@@ -171,20 +169,15 @@ def main() -> None:
           f"OpenCV's VideoCapture.read {decode['opencv_read_bgr']:.3f} ms)")
     print(meter.line())
     print(f"(the tiny model's own inference, not counted: {pose['infer_tiny_model']:.3f} ms)")
-    RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(RESULTS, json.dumps({
-        "command": f"python bench/track.py --frames {args.frames} "
-                   f"--track-frames {args.track_frames} --repeats {args.repeats}",
-        "machine": platform.machine(), "cpus": os.cpu_count(), "frame_size": [W, H],
-        "ms_per_frame": stages, "total_ms_per_frame": total,
-        "reference_ms_per_frame": {"decode_and_whole_frame_bgr": decode["read_bgr"],
-                                   "opencv_videocapture_read": decode["opencv_read_bgr"]},
-        "target_ms": TARGET_MS,
-        "target_met": total <= TARGET_MS,
-        "open_video_ms_once": decode["open_ms"],
-        "cpu_steal_fraction": steal,
-        "tiny_model_infer_ms": pose["infer_tiny_model"]}, indent=2) + "\n")
-    print(f"wrote {RESULTS}")
+    write_results(
+        RESULTS, f"python bench/track.py --frames {args.frames} "
+                 f"--track-frames {args.track_frames} --repeats {args.repeats}",
+        frame_size=[W, H], ms_per_frame=stages, total_ms_per_frame=total,
+        reference_ms_per_frame={"decode_and_whole_frame_bgr": decode["read_bgr"],
+                                "opencv_videocapture_read": decode["opencv_read_bgr"]},
+        target_ms=TARGET_MS, target_met=total <= TARGET_MS,
+        open_video_ms_once=decode["open_ms"], cpu_steal_fraction=steal,
+        tiny_model_infer_ms=pose["infer_tiny_model"])
 
 
 if __name__ == "__main__":
