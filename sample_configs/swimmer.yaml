@@ -157,9 +157,14 @@ joints:
     torque_limit_nm: 60
     armature_kg_m2: 0.01
     dofs: {flexion: [0, 1, 0], lateral: [-1, 0, 0], rotation: [0, 0, 1]}
+  # The shoulder is one ball joint where the joint set gives all three DOFs (the human set):
+  # PD on its orientation moves the arm the short way between key-poses, where three hinges
+  # interpolate their Euler angles and swing the arm through the gimbal pole (abduction 90).
+  # Flexion, abduction and rotation are then the Euler angles of its orientation, in this order.
   shoulder:
     torque_limit_nm: 150
     armature_kg_m2: 0.01
+    ball: true
     dofs: {flexion: [0, -1, 0], abduction: [1, 0, 0], rotation: [0, 0, -1]}
   elbow:
     torque_limit_nm: 80

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from sim.ball import check_axes
 from sim.config import SegmentConfig, SwimmerConfig
 
 SIDES = ("l", "r")
@@ -47,6 +48,9 @@ class Segment:
     dofs: tuple[Dof, ...] = ()
     torque_limit_nm: float = 0.0
     armature_kg_m2: float = 0.0
+    # one ball joint whose orientation the DOFs (three orthogonal axes) decompose, in order
+    ball: bool = False
+    joint_name: str = ""  # the MJCF name of the joint (``l_shoulder``); its DOFs' prefix
 
     @property
     def volume_m3(self) -> float:
@@ -151,6 +155,7 @@ def build_body(cfg: SwimmerConfig, joint_set: str | None = None) -> Body:
                 origin_rel = tuple(np.subtract(origin_standing, standing_origin[parent]))
             dofs: list[Dof] = []
             torque = armature = 0.0
+            ball = False
             if sc.joint is not None:
                 jc = cfg.joints[sc.joint]
                 torque, armature = jc.torque_limit_nm, jc.armature_kg_m2
@@ -163,6 +168,9 @@ def build_body(cfg: SwimmerConfig, joint_set: str | None = None) -> Body:
                     a = tuple(a / np.linalg.norm(a))
                     dofs.append(Dof(f"{joint_name}_{dof}", a,
                                     (math.radians(lo), math.radians(hi))))
+                ball = jc.ball and len(dofs) == 3 == len(jc.dofs)
+                if ball:
+                    check_axes([d.axis for d in dofs])
             segments.append(Segment(
                 name=name, parent=parent, joint=sc.joint,
                 origin_m=tuple(float(x) for x in origin_rel),
@@ -172,6 +180,7 @@ def build_body(cfg: SwimmerConfig, joint_set: str | None = None) -> Body:
                 density_kg_m3=sc.density_kg_m3,
                 drag_coefficient=sc.drag_coefficient,
                 dofs=tuple(dofs), torque_limit_nm=torque, armature_kg_m2=armature,
+                ball=ball, joint_name=joint_name if sc.joint is not None else "",
             ))
 
     keypoints = []

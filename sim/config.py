@@ -60,6 +60,10 @@ class JointConfig(Strict):
     torque_limit_nm: Positive
     armature_kg_m2: Annotated[float, Field(ge=0)]
     dofs: dict[str, Vec3] = Field(min_length=1)
+    # where the joint set gives the joint all three of its DOFs: one ball joint, driven by a PD
+    # on its orientation (no gimbal pole); its DOFs are then the Euler angles of that
+    # orientation, in the order listed (targets and the Trajectory's angles)
+    ball: bool = False
 
     @field_validator("dofs")
     @classmethod

@@ -70,7 +70,7 @@ class Controller:
         self.fb = feedback
         self.roll_ref = 0.0 if style.orientation == "prone" else math.pi
         m = world.model
-        self._roll_dof = WAIST_ROLL_DOF if WAIST_ROLL_DOF in world.joint_names else None
+        self._roll_dof = WAIST_ROLL_DOF if WAIST_ROLL_DOF in world.target_names else None
         self._roll_id = m.joint(self._roll_dof).id if self._roll_dof else None
         self._pelvis = world.body.root.name
         self._lungs = world.body.lungs[0] if world.body.lungs else None
@@ -83,12 +83,14 @@ class Controller:
         self.steer_command = 0.0  # in [-1, 1]: > 0 asks to turn left (counter-clockwise)
         self.density = breathing.inhaled_kg_m3
         world.scale_gains(style.gain_scale)
-        # each key-pose as a control vector in actuator order; feedback adds to some entries
-        order = world.actuator_names
-        self._pose_ctrl = [np.array([p[n] for n in order]) for p in style.targets]
+        # the targets as one vector in the world's target order, each clock filling its DOFs'
+        # entries from its key-poses; feedback adds to some entries
+        order = world.target_names
+        self._clocks = [(c, np.array([order.index(n) for n in c.dofs]), np.array(c.targets))
+                        for c in style.clocks]
+        self._ctrl = np.zeros(len(order))
         self._roll_act = order.index(self._roll_dof) if self._roll_dof else None
-        lo, hi = m.actuator_ctrlrange[:, 0].copy(), m.actuator_ctrlrange[:, 1].copy()
-        self._lo, self._hi = lo, hi
+        self._lo, self._hi = world.target_ranges()
         # steering: one offset vector per usable pattern, signed so that +1 turns left, in the
         # order of the settings (the first is used first, the next when it is not enough)
         self._steer_parts: list[tuple[np.ndarray, float]] = []
@@ -130,10 +132,14 @@ class Controller:
         """Call before each step: key-pose from the clock, feedback from the state."""
         w, d = self.world, self.world.data
         t = d.time
-        states = t / self.style.pose_duration_s
-        self.cycle_index = int(states // self.style.n_poses)
-        self.pose_index = int(states) % self.style.n_poses
-        ctrl = self._pose_ctrl[self.pose_index].copy()
+        cycle_s = self.style.cycle_duration_s
+        self.cycle_index = int(t // cycle_s)
+        ctrl = self._ctrl
+        for k, (clock, idx, poses) in enumerate(self._clocks):
+            i = clock.pose_index(t, cycle_s)
+            ctrl[idx] = poses[i]
+            if k == 0:
+                self.pose_index = i
         roll, _ = w.roll_pitch_deg()
         self.roll_error = wrap_angle(math.radians(roll) - self.roll_ref)
         if self._roll_dof:
@@ -151,7 +157,7 @@ class Controller:
                 u = max(-1.0, min(1.0, remaining / rate))
                 ctrl += u * vec
                 remaining -= u * rate
-        d.ctrl[:] = np.clip(ctrl, self._lo, self._hi)
+        w.set_target_vector(np.clip(ctrl, self._lo, self._hi))
         if self._lungs:
             self.density = self.breathing.density(t)
             w.water.set_density(self._lungs, self.density)

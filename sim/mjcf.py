@@ -43,7 +43,11 @@ def build_spec(body: Body, water: WaterConfig) -> mujoco.MjSpec:
         frames[seg.name] = b
         if seg.parent is None:
             b.add_freejoint(name=ROOT_JOINT)
-        for dof in seg.dofs:
+        if seg.ball:
+            # no limit: MuJoCo's ball limit is a cone on the whole rotation, which cannot say the
+            # anatomical per-axis ranges; the targets are held within those (sim/world.py)
+            b.add_joint(name=seg.joint_name, type=mujoco.mjtJoint.mjJNT_BALL)
+        for dof in () if seg.ball else seg.dofs:
             b.add_joint(name=dof.name, type=mujoco.mjtJoint.mjJNT_HINGE, axis=list(dof.axis),
                         range=list(dof.range_rad), limited=mujoco.mjtLimited.mjLIMITED_TRUE)
         b.add_geom(name=seg.name, type=mujoco.mjtGeom.mjGEOM_BOX, size=list(seg.half_size_m),
@@ -65,6 +69,13 @@ def build_spec(body: Body, water: WaterConfig) -> mujoco.MjSpec:
             continue
         distal = body.distal_mass_kg(seg.name)
         kp, kv = body.kp_per_kg * distal, body.kv_per_kg * distal
+        if seg.ball:
+            # the same stable PD on the orientation: the spring is applied by World (a position
+            # servo cannot drive a ball joint), the damping is the joint's own, as for hinges
+            joint = spec.joint(seg.joint_name)
+            joint.damping = [kv + kp * dt, 0.0, 0.0]
+            joint.armature = seg.armature_kg_m2
+            continue
         for dof in seg.dofs:
             joint = spec.joint(dof.name)
             joint.damping = [kv + kp * dt, 0.0, 0.0]  # linear damping only

@@ -405,8 +405,9 @@ class _Recorder:
         self.world = world
         self.geoms = [m.geom(s.name).id for s in world.body.segments]
         self.sites = [m.site(k.name).id for k in world.body.keypoints]
-        self.qadr = [m.joint(n).qposadr[0] for n in world.joint_names]
+        self.qadr = world.hinge_qpos_adr
         B, K, J = len(self.geoms), len(self.sites), len(self.qadr)
+        self.balls = np.empty((capacity, len(world.ball_joints), 4))
         self.t = np.empty(capacity)
         self.pos = np.empty((capacity, B, 3))
         self.quat = np.empty((capacity, B, 4))
@@ -427,6 +428,7 @@ class _Recorder:
             mujoco.mju_mat2Quat(self.quat[i, j], d.geom_xmat[g])
         self.kp[i] = d.site_xpos[self.sites]
         self.q[i] = d.qpos[self.qadr]
+        self.balls[i] = self.world.ball_quats()
         self.pose[i] = c.pose_index
         self.cycle[i] = c.cycle_index
         self.density[i] = c.density
@@ -439,6 +441,7 @@ class _Recorder:
             box_pos=self.pos[:n].copy(), box_quat=self.quat[:n].copy(),
             box_half_size=np.array([s.half_size_m for s in body.segments]),
             keypoint_names=[k.name for k in body.keypoints], keypoints=self.kp[:n].copy(),
-            joint_names=self.world.joint_names, joint_angles=self.q[:n].copy(),
+            joint_names=self.world.joint_names,
+            joint_angles=self.world.angles_from(self.q[:n], self.balls[:n]),
             key_pose=self.pose[:n].copy(), cycle=self.cycle[:n].copy(),
             phase_names=list(style.phases), torso_density=self.density[:n].copy())

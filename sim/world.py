@@ -14,6 +14,7 @@ from collections.abc import Mapping
 import mujoco
 import numpy as np
 
+from sim.ball import euler_to_quat, quat_to_euler
 from sim.body import Body
 from sim.config import WaterConfig
 from sim.errors import SimulationDiverged
@@ -32,8 +33,46 @@ _DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWA
                         mujoco.mjtWarning.mjWARN_BADQPOS)
 
 
+class _Ball:
+    """A ball joint's PD: target orientation, gains, where its state lies in qpos and qvel."""
+
+    def __init__(self, model: mujoco.MjModel, body: Body, seg) -> None:
+        self.name = seg.joint_name
+        self.dofs = [d.name for d in seg.dofs]
+        self.axes = [d.axis for d in seg.dofs]
+        self.ranges = [d.range_rad for d in seg.dofs]
+        j = model.joint(seg.joint_name)
+        self.qadr, self.dadr = int(j.qposadr[0]), int(j.dofadr[0])
+        self.kp0 = body.kp_per_kg * body.distal_mass_kg(seg.name)
+        self.kp = self.kp0
+        self.damping0 = float(model.dof_damping[self.dadr])
+        self.limit_nm = seg.torque_limit_nm
+        self.angles = np.zeros(3)
+        self.target = np.array([1.0, 0.0, 0.0, 0.0])
+        self._err = np.zeros(3)
+
+    def set_angles(self, angles: np.ndarray) -> None:
+        self.angles[:] = angles
+        self.target = euler_to_quat(self.axes, self.angles)
+
+    def torque(self, data: mujoco.MjData) -> None:
+        """The spring of the stable PD into ``qfrc_applied``: kp times the rotation vector from
+        the joint's orientation to the target (the child's frame, as the ball's DOFs are),
+        its size capped at the joint's strength."""
+        mujoco.mju_subQuat(self._err, self.target, data.qpos[self.qadr:self.qadr + 4])
+        tau = self.kp * self._err
+        n = float(np.linalg.norm(tau))
+        if n > self.limit_nm:
+            tau *= self.limit_nm / n
+        data.qfrc_applied[self.dadr:self.dadr + 3] = tau
+
+
 class World:
-    """A swimmer (or any body of boxes) in the pool of ``water``."""
+    """A swimmer (or any body of boxes) in the pool of ``water``.
+
+    Joints are driven by name through their DOFs (``l_shoulder_flexion``): a hinge's servo, or
+    a ball joint's PD (:class:`_Ball`, the shoulder of the human joint set) whose target
+    orientation its three DOFs' angles compose."""
 
     def __init__(self, body: Body, water: WaterConfig):
         self.body = body
@@ -45,8 +84,19 @@ class World:
         self._root_qpos = self.model.joint(ROOT_JOINT).qposadr[0]
         self._root_dof = self.model.joint(ROOT_JOINT).dofadr[0]
         self._act = {self.model.actuator(i).name: i for i in range(self.model.nu)}
-        self._qpos_of = {d.name: self.model.joint(d.name).qposadr[0] for d in body.dofs}
         m = self.model
+        self._balls = [_Ball(m, body, seg) for seg in body.segments if seg.ball]
+        self._ball_of = {n: (b, k) for b in self._balls for k, n in enumerate(b.dofs)}
+        self._qpos_of = {d.name: m.joint(d.name).qposadr[0] for d in body.dofs
+                         if d.name not in self._ball_of}
+        self._targets = [d.name for d in body.dofs]
+        # the target vector's entries: hinges (indices into it and into ctrl), balls (slices)
+        self._hinge_idx = np.array([i for i, n in enumerate(self._targets) if n in self._act],
+                                   dtype=int)
+        self._hinge_act = np.array([self._act[self._targets[i]] for i in self._hinge_idx],
+                                   dtype=int)
+        self._ball_idx = [np.array([self._targets.index(n) for n in b.dofs])
+                          for b in self._balls]
         # the servos' own gains, so that scale_gains() always scales from them
         self._kp0 = {n: float(m.actuator_gainprm[i, 0]) for n, i in self._act.items()}
         self._damping0 = {n: float(m.dof_damping[m.joint(n).dofadr[0]]) for n in self._act}
@@ -58,13 +108,36 @@ class World:
 
     @property
     def joint_names(self) -> list[str]:
-        """The hinge degrees of freedom, in model order."""
-        return list(self._qpos_of)
+        """The anatomical degrees of freedom (hinges and the angles of ball joints), in body
+        order: the Trajectory's joint angles."""
+        return list(self._targets)
+
+    @property
+    def target_names(self) -> list[str]:
+        """The DOFs a target vector (:meth:`set_target_vector`) holds, in its order."""
+        return list(self._targets)
+
+    @property
+    def ball_joints(self) -> list[str]:
+        """The ball joints' MJCF names."""
+        return [b.name for b in self._balls]
+
+    def target_ranges(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper limits (rad) of each DOF, in target order."""
+        r = {d.name: d.range_rad for d in self.body.dofs}
+        return (np.array([r[n][0] for n in self._targets]),
+                np.array([r[n][1] for n in self._targets]))
 
     def scale_gains(self, scale: Mapping[str, float]) -> None:
-        """Scale kp and the damping of the named DOFs (1 restores the configured gains)."""
+        """Scale kp and the damping of the named DOFs (1 restores the configured gains); a ball
+        joint takes the scale of its DOFs (the last named)."""
         m = self.model
         for name, s in scale.items():
+            if name in self._ball_of:
+                b = self._ball_of[name][0]
+                b.kp = s * b.kp0
+                m.dof_damping[b.dadr:b.dadr + 3] = s * b.damping0
+                continue
             i = self._act[name]
             m.actuator_gainprm[i, 0] = s * self._kp0[name]
             m.actuator_biasprm[i, 1] = -s * self._kp0[name]
@@ -90,8 +163,16 @@ class World:
         self.data.qpos[q:q + 3] = pos_m
         self.data.qpos[q + 3:q + 7] = np.asarray(quat) / np.linalg.norm(quat)
         self.data.qvel[self._root_dof:self._root_dof + 3] = velocity_m_s
+        for b in self._balls:
+            b.set_angles(np.zeros(3))
         for name, value in (joints_rad or {}).items():
-            self.data.qpos[self._qpos_of[name]] = value
+            if name in self._ball_of:
+                b, k = self._ball_of[name]
+                b.angles[k] = value
+            else:
+                self.data.qpos[self._qpos_of[name]] = value
+        for b in self._balls:
+            self.data.qpos[b.qadr:b.qadr + 4] = euler_to_quat(b.axes, b.angles)
         self.set_targets(joints_rad or {})
         self.step_count = 0
         mujoco.mj_forward(self.model, self.data)
@@ -100,16 +181,56 @@ class World:
     def set_targets(self, targets_rad: Mapping[str, float]) -> None:
         """PD targets (radians) by DOF name (``l_shoulder_flexion``); unnamed DOFs keep theirs.
         Targets outside a joint's range are held at its limit by the servo's control range."""
+        changed = set()
         for name, value in targets_rad.items():
-            if name not in self._act:
+            if name not in self._act and name not in self._ball_of:
                 raise ValueError(f"no joint {name!r} in this model; joints: "
-                                 f"{', '.join(self._act)}")
+                                 f"{', '.join(self._targets)}")
             if not math.isfinite(value):
                 raise ValueError(f"target of {name} is {value}, not a finite angle")
-            self.data.ctrl[self._act[name]] = value
+            if name in self._ball_of:
+                b, k = self._ball_of[name]
+                lo, hi = b.ranges[k]
+                b.angles[k] = min(max(value, lo), hi)
+                changed.add(b.name)
+            else:
+                self.data.ctrl[self._act[name]] = value
+        for b in self._balls:
+            if b.name in changed:
+                b.set_angles(b.angles)
+
+    def set_target_vector(self, targets_rad: np.ndarray) -> None:
+        """Every DOF's target (rad) in :attr:`target_names` order, within the limits (the
+        controller's fast path)."""
+        self.data.ctrl[self._hinge_act] = targets_rad[self._hinge_idx]
+        for b, idx in zip(self._balls, self._ball_idx, strict=True):
+            b.set_angles(targets_rad[idx])
+
+    def ball_quats(self) -> np.ndarray:
+        """The ball joints' orientations [n_balls, 4] (w, x, y, z) relative to their parents."""
+        return np.array([self.data.qpos[b.qadr:b.qadr + 4] for b in self._balls]).reshape(-1, 4)
+
+    def angles_from(self, hinge_qpos: np.ndarray, ball_quats: np.ndarray) -> np.ndarray:
+        """Joint angles [T, J] in :attr:`joint_names` order from recorded hinge positions
+        [T, H] (hinges in :attr:`hinge_qpos_adr` order) and ball orientations [T, n_balls, 4]."""
+        T = len(hinge_qpos)
+        out = np.empty((T, len(self._targets)))
+        hinges = [i for i, n in enumerate(self._targets) if n not in self._ball_of]
+        out[:, hinges] = hinge_qpos
+        for j, (b, idx) in enumerate(zip(self._balls, self._ball_idx, strict=True)):
+            out[:, idx] = quat_to_euler(b.axes, ball_quats[:, j], b.ranges)
+        return out
+
+    @property
+    def hinge_qpos_adr(self) -> list[int]:
+        """qpos addresses of the hinge DOFs, in joint-name order (balls left out)."""
+        return [int(self._qpos_of[n]) for n in self._targets if n in self._qpos_of]
 
     def joint_angles(self) -> dict[str, float]:
-        return {name: float(self.data.qpos[i]) for name, i in self._qpos_of.items()}
+        """Every DOF's angle (rad) by name (a ball joint's as its Euler angles)."""
+        q = self.angles_from(self.data.qpos[self.hinge_qpos_adr][None],
+                             self.ball_quats()[None])[0]
+        return dict(zip(self._targets, (float(x) for x in q), strict=True))
 
     # --- stepping -------------------------------------------------------------------------------
 
@@ -120,6 +241,8 @@ class World:
         for _ in range(n):
             t = d.time
             mujoco.mj_step1(m, d)
+            for b in self._balls:
+                b.torque(d)
             bad = water.apply(d)
             if bad >= 0:
                 raise SimulationDiverged(self.step_count, d.time, water.tables.names[bad],

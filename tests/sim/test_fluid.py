@@ -138,7 +138,8 @@ def test_drag_never_adds_energy(water_cfg, body, model):
             p = wrench[:3] @ vel[3:] + wrench[3:] @ vel[:3]
             assert p <= 1e-9, (name, p)
             power += p
-        assert power < 0
+        if np.abs(world.water.wrench[:, fluid.BUOYANCY]).max() > 0:  # some of it in the water
+            assert power < 0
 
 
 def _box_drag(water_cfg, model, v, vel_local, spin_local, quat=(1, 0, 0, 0)):

@@ -162,13 +162,13 @@ def test_towed_streamlined_swimmer_feels_passive_drag(water_cfg, body):
 def _random_actuation(world: World, seconds: float, seed: int) -> np.ndarray:
     """PD targets drawn uniformly within each joint's range, new ones every 0.25 s."""
     rng = np.random.default_rng(seed)
-    m, d = world.model, world.data
+    d = world.data
     world.place((10.0, 0.0, 0.0), PRONE_QUAT, load_pose(world.body, "relaxed"))
-    lo, hi = m.actuator_ctrlrange.T
+    lo, hi = world.target_ranges()
     every = round(0.25 / world.dt_s)
     qpos = []
     for _ in range(round(seconds / world.dt_s / every)):
-        d.ctrl[:] = rng.uniform(lo, hi)
+        world.set_target_vector(rng.uniform(lo, hi))
         for _ in range(every):
             world.step()
             qpos.append(d.qpos.copy())
@@ -178,12 +178,13 @@ def _random_actuation(world: World, seconds: float, seed: int) -> np.ndarray:
 def test_joint_limits_hold_and_no_warnings_under_random_targets(water_cfg, body):
     """10 s of random PD targets, new every 0.25 s. MuJoCo's joint limits are soft constraints
     (time constant 2 dt): an arm slamming into its limit at full speed goes a little past it,
-    under 3 degrees, and comes back."""
+    under 3 degrees, and comes back. (The shoulders' ball joints have no MuJoCo limit: their
+    targets are held within the ranges instead.)"""
     world = World(body, water_cfg)
     qpos = _random_actuation(world, 10.0, seed=7)
     m = world.model
     worst = 0.0
-    for dof in body.dofs:
+    for dof in (d for s in body.segments if not s.ball for d in s.dofs):
         j = m.joint(dof.name)
         q = qpos[:, j.qposadr[0]]
         lo, hi = dof.range_rad

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from sim.errors import ConfigError
@@ -17,23 +18,31 @@ def test_the_four_styles_load(body):
     for name in STYLES:
         style = load_style(name, body)
         assert style.n_poses >= 6
-        assert all(set(t) == {d.name for d in body.dofs} for t in style.targets)
+        # every DOF on exactly one clock
+        on_clocks = sorted(n for c in style.clocks for n in c.dofs)
+        assert on_clocks == sorted(d.name for d in body.dofs)
+        assert sum(style.shares) == pytest.approx(1.0)
         assert style.orientation == ("supine" if name == "backstroke" else "prone")
 
 
 def test_alternating_arms_are_half_a_cycle_apart(body):
-    style = load_style("front_crawl", body)
-    n = style.n_poses
-    for i in range(n):
-        later = style.targets[(i + n // 2) % n]
-        for dof, value in style.targets[i].items():
-            if dof.startswith("r_"):
-                assert value == later["l_" + dof[2:]], (i, dof)
+    """Whatever the key-poses' shares: the right limbs hold at t what the left held at
+    t - cycle / 2."""
+    for name in ("front_crawl", "backstroke"):
+        style = load_style(name, body)
+        T = style.cycle_duration_s
+        for t in np.linspace(T, 3 * T, 97) + 1.23e-3:  # off the key-poses' boundaries
+            now, before = style.targets_at(t), style.targets_at(t - T / 2)
+            for dof, value in now.items():
+                if dof.startswith("r_"):
+                    assert value == before["l_" + dof[2:]], (name, t, dof)
 
 
 def test_symmetric_styles_move_both_sides_together(body):
     for name in ("butterfly", "breaststroke"):
-        for targets in load_style(name, body).targets:
+        style = load_style(name, body)
+        for t in np.linspace(0, 2 * style.cycle_duration_s, 97):
+            targets = style.targets_at(t)
             for dof, value in targets.items():
                 if dof.startswith("l_"):
                     assert targets["r_" + dof[2:]] == value
@@ -89,3 +98,47 @@ def test_right_side_in_alternating_style_is_refused(tmp_path, body):
     path, _ = _edited_style(tmp_path, "l_elbow_flexion: 5", "r_elbow_flexion: 5")
     with pytest.raises(ConfigError, match="an alternating style gives the left side only"):
         load_style(path, body)
+
+
+def _shared_style(tmp_path, shares, legs=""):
+    """A two-pose symmetric style with the given shares (None: no share key)."""
+    poses = "".join(
+        f"  - phase: p{i}\n" + (f"    share: {s}\n" if s is not None else "")
+        + f"    targets: {{elbow_flexion: {10 * (i + 1)}}}\n"
+        for i, s in enumerate(shares))
+    path = tmp_path / "shared.yaml"
+    path.write_text("orientation: prone\ncycle_duration_s: 1.0\nalternate: false\n"
+                    "breathing: butterfly_every_stroke\nkey_poses:\n" + poses + legs)
+    return path
+
+
+def test_each_key_pose_holds_for_its_share(tmp_path, body):
+    style = load_style(_shared_style(tmp_path, [0.3, 0.5, 0.2]), body, 2.0)
+    assert style.shares == pytest.approx((0.3, 0.5, 0.2))
+    # a 2 s cycle: pose 0 in [0, 0.6), pose 1 in [0.6, 1.6), pose 2 in [1.6, 2.0)
+    assert [style.pose_index(t) for t in (0.0, 0.59, 0.61, 1.59, 1.61, 1.99, 2.01)] == \
+        [0, 0, 1, 1, 2, 2, 0]
+    assert load_style(_shared_style(tmp_path, [None, None]), body).shares == (0.5, 0.5)
+
+
+def test_shares_must_cover_the_cycle(tmp_path, body):
+    path = _shared_style(tmp_path, [0.3, 0.5])
+    with pytest.raises(ConfigError, match=rf"{path}:7: key_poses.0.share: the key-poses' shares "
+                                          r"add up to 0.800; they must add up to 1"):
+        load_style(path, body)
+    path = _shared_style(tmp_path, [0.3, None])
+    with pytest.raises(ConfigError, match=r"give every key-pose a share of the cycle, or none"):
+        load_style(path, body)
+
+
+def test_legs_keep_their_own_time(tmp_path, body):
+    legs = ("legs:\n  per_cycle: 3\n  key_poses:\n"
+            "    - {phase: down, targets: {knee_flexion: 30}}\n"
+            "    - {phase: up, targets: {knee_flexion: 5}}\n")
+    style = load_style(_shared_style(tmp_path, [0.25, 0.75], legs), body, 1.2)
+    knee = [math.degrees(style.targets_at(t)["l_knee_flexion"]) for t in
+            np.arange(12) * 0.1 + 0.05]
+    assert knee == pytest.approx([30, 30, 5, 5] * 3)  # three kicks a cycle, 0.2 s each beat
+    bad = legs.replace("knee_flexion: 30", "elbow_flexion: 30")
+    with pytest.raises(ConfigError, match="legs: key-poses drive hip, knee, ankle only"):
+        load_style(_shared_style(tmp_path, [0.25, 0.75], bad), body)

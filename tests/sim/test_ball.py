@@ -1,0 +1,108 @@
+"""The shoulder's ball joint: its Euler angles mean what three hinges' would, and its PD moves
+the arm the short way, where the hinges swing it through the gimbal pole."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from sim.ball import check_axes, euler_to_quat, quat_to_euler
+from sim.body import build_body
+from sim.world import PRONE_QUAT, World
+
+SHOULDER = ("l_shoulder_flexion", "l_shoulder_abduction", "l_shoulder_rotation")
+
+
+def _hinged(swimmer_cfg):
+    """The same body with the shoulder as three hinges (the Euler chain)."""
+    joints = dict(swimmer_cfg.joints)
+    joints["shoulder"] = joints["shoulder"].model_copy(update={"ball": False})
+    return build_body(swimmer_cfg.model_copy(update={"joints": joints}))
+
+
+def test_angles_come_back_from_the_orientation(body):
+    seg = body.segment("l_upper_arm")
+    axes, ranges = [d.axis for d in seg.dofs], [d.range_rad for d in seg.dofs]
+    rng = np.random.default_rng(0)
+    lo, hi = np.array(ranges).T
+    angles = rng.uniform(lo, hi, size=(500, 3))
+    angles = angles[np.abs(np.cos(angles[:, 1])) > 0.05]  # away from the pole (abduction 90)
+    quats = np.array([euler_to_quat(axes, a) for a in angles])
+    back = quat_to_euler(axes, quats, ranges)
+    # the same orientation, and within the ranges (the other Euler triple may be the one given
+    # where both lie in range)
+    again = np.array([euler_to_quat(axes, a) for a in back])
+    dots = np.abs(np.einsum("ij,ij->i", quats, again))
+    assert dots == pytest.approx(1.0, abs=1e-9)
+    assert (back >= lo - 1e-9).all() and (back <= hi + 1e-9).all()
+    unique = (back[:, 1] < math.pi / 2) == (angles[:, 1] < math.pi / 2)
+    assert back[unique] == pytest.approx(angles[unique], abs=1e-9)
+
+
+def test_axes_must_be_coordinate_axes():
+    with pytest.raises(ValueError, match=r"coordinate axes like \[0, 1, 0\] \(got \[0.6, 0.8"):
+        check_axes([(0.6, 0.8, 0.0), (1, 0, 0), (0, 0, 1)])
+    with pytest.raises(ValueError, match="three different axes"):
+        check_axes([(0, 1, 0), (0, -1, 0), (0, 0, 1)])
+
+
+def test_ball_and_hinges_put_the_arm_in_the_same_place(swimmer_cfg, water_cfg, body):
+    """The same angles by name give the same sites with a ball joint as with the hinge chain,
+    and read back as the same angles."""
+    ball, hinges = World(body, water_cfg), World(_hinged(swimmer_cfg), water_cfg)
+    assert ball.ball_joints == ["l_shoulder", "r_shoulder"] and hinges.ball_joints == []
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        angles = {d.name: rng.uniform(*d.range_rad) for d in body.dofs}
+        for w in (ball, hinges):
+            w.place((5.0, 0.0, -0.5), PRONE_QUAT, angles)
+        for k in body.keypoints:
+            assert ball.data.site(k.name).xpos == pytest.approx(
+                hinges.data.site(k.name).xpos, abs=1e-9), k.name
+        got = ball.joint_angles()
+        q = [euler_to_quat([d.axis for d in body.segment("l_upper_arm").dofs],
+                           [a[n] for n in SHOULDER]) for a in (got, angles)]
+        assert abs(q[0] @ q[1]) == pytest.approx(1.0, abs=1e-9)
+
+
+def _arm_path_deg(world: World, start: dict, end: dict, seconds: float = 1.5) -> tuple:
+    """Swing the left arm from ``start`` to ``end`` (targets stepped at t = 0, swimmer at
+    rest in the water): the angle the upper arm's orientation in the torso's frame turns
+    through on its way, and the angle between its first and last orientations (degrees)."""
+    world.place((5.0, 0.0, -0.3), PRONE_QUAT, start)
+    world.set_targets(end)
+    d = world.data
+
+    def orientation() -> np.ndarray:
+        Rt, Ra = (d.body(n).xmat.reshape(3, 3) for n in ("torso", "l_upper_arm"))
+        return Rt.T @ Ra
+
+    Rs = [orientation()]
+    for _ in range(round(seconds / world.dt_s)):
+        world.step()
+        Rs.append(orientation())
+
+    def angle(A: np.ndarray, B: np.ndarray) -> float:
+        return math.degrees(math.acos(np.clip((np.trace(A.T @ B) - 1) / 2, -1, 1)))
+
+    path = sum(angle(a, b) for a, b in itertools.pairwise(Rs))
+    return path, angle(Rs[0], Rs[-1])
+
+
+def test_the_ball_takes_the_short_way_where_hinges_swing_through_the_pole(
+        swimmer_cfg, water_cfg, body):
+    """From the arm back at the hip, lifted out to the side, to the arm overhead: the Euler
+    chain interpolates its angles (flexion -30 -> 170 at abduction 88 turns the arm about its
+    own axis and back), the ball rotates the arm the short way."""
+    start = {"l_shoulder_flexion": math.radians(-30), "l_shoulder_abduction": math.radians(30)}
+    end = {"l_shoulder_flexion": math.radians(170), "l_shoulder_abduction": math.radians(88)}
+    ball_path, ball_direct = _arm_path_deg(World(body, water_cfg), start, end)
+    hinge_path, hinge_direct = _arm_path_deg(World(_hinged(swimmer_cfg), water_cfg), start, end)
+    print(f"\nthe upper arm turns {ball_path:.0f} deg (direct {ball_direct:.0f}) with the ball, "
+          f"{hinge_path:.0f} (direct {hinge_direct:.0f}) with hinges")
+    assert ball_direct == pytest.approx(hinge_direct, abs=5.0)  # both get there
+    assert ball_path < 1.05 * ball_direct
+    assert hinge_path > 1.25 * ball_path
