@@ -48,6 +48,7 @@ def _register() -> None:
     from app.cli.analyze import analyze
     from app.cli.calibrate import calibrate_app
     from app.cli.demo import demo
+    from app.cli.kinematics import kinematics
     from app.cli.render import render
     from app.cli.report import report
     from app.cli.swim import float_, model, simulate
@@ -62,6 +63,7 @@ def _register() -> None:
     app.command()(analyze)
     app.command()(report)
     app.command()(demo)
+    app.command()(kinematics)
 
 
 _register()
