@@ -157,14 +157,17 @@ joints:
     torque_limit_nm: 60
     armature_kg_m2: 0.01
     dofs: {flexion: [0, 1, 0], lateral: [-1, 0, 0], rotation: [0, 0, 1]}
-  # The shoulder is one ball joint where the joint set gives all three DOFs (the human set):
-  # PD on its orientation moves the arm the short way between key-poses, where three hinges
-  # interpolate their Euler angles and swing the arm through the gimbal pole (abduction 90).
-  # Flexion, abduction and rotation are then the Euler angles of its orientation, in this order.
+  # `ball: true` makes the shoulder one ball joint where the joint set gives all three DOFs (the
+  # human set): PD on its orientation moves the arm the short way between key-poses, where three
+  # hinges interpolate their Euler angles and swing the arm through the gimbal pole (abduction 90);
+  # flexion, abduction and rotation are then the Euler angles of its orientation, in this order
+  # (sim/ball.py). Not yet the default: the shipped styles were tuned on the hinge chain and their
+  # recoveries use its Euler paths (with the ball the butterfly swims 0.86 m/s and the
+  # breaststroke 0.36, against 0.92 and 0.74; docs/swimming.md, issue 11).
   shoulder:
     torque_limit_nm: 150
     armature_kg_m2: 0.01
-    ball: true
+    ball: false
     dofs: {flexion: [0, -1, 0], abduction: [1, 0, 0], rotation: [0, 0, -1]}
   elbow:
     torque_limit_nm: 80

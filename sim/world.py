@@ -46,7 +46,7 @@ class _Ball:
         self.kp0 = body.kp_per_kg * body.distal_mass_kg(seg.name)
         self.kp = self.kp0
         self.damping0 = float(model.dof_damping[self.dadr])
-        self.limit_nm = seg.torque_limit_nm
+        self.limit_nm = math.sqrt(3.0) * seg.torque_limit_nm
         self.angles = np.zeros(3)
         self.target = np.array([1.0, 0.0, 0.0, 0.0])
         self._err = np.zeros(3)
@@ -58,7 +58,10 @@ class _Ball:
     def torque(self, data: mujoco.MjData) -> None:
         """The spring of the stable PD into ``qfrc_applied``: kp times the rotation vector from
         the joint's orientation to the target (the child's frame, as the ball's DOFs are),
-        its size capped at the joint's strength."""
+        its length capped at sqrt(3) times the joint's strength: the three hinges it replaces
+        reach that together, each capped alone (capping the length at the strength made the
+        butterfly 0.1 m/s slower; capping each component bends the torque off the shortest
+        way)."""
         mujoco.mju_subQuat(self._err, self.target, data.qpos[self.qadr:self.qadr + 4])
         tau = self.kp * self._err
         n = float(np.linalg.norm(tau))

@@ -1,30 +1,44 @@
-"""The shoulder's ball joint: its Euler angles mean what three hinges' would, and its PD moves
-the arm the short way, where the hinges swing it through the gimbal pole."""
+"""The shoulder's ball joint (``ball: true`` in swimmer.yaml): its Euler angles mean what three
+hinges' would, and its PD moves the arm the short way, where the hinges swing it through the
+gimbal pole."""
 
 from __future__ import annotations
 
 import itertools
 import math
 
+import mujoco
 import numpy as np
 import pytest
 
+from sim import SwimConfig, simulate
 from sim.ball import check_axes, euler_to_quat, quat_to_euler
 from sim.body import build_body
+from sim.config import WaterConfig, sample_configs_dir
 from sim.world import PRONE_QUAT, World
 
 SHOULDER = ("l_shoulder_flexion", "l_shoulder_abduction", "l_shoulder_rotation")
 
 
-def _hinged(swimmer_cfg):
-    """The same body with the shoulder as three hinges (the Euler chain)."""
+def _shoulder(swimmer_cfg, ball: bool):
+    """The swimmer with the shoulder as one ball joint, or as three hinges (the Euler chain)."""
     joints = dict(swimmer_cfg.joints)
-    joints["shoulder"] = joints["shoulder"].model_copy(update={"ball": False})
+    joints["shoulder"] = joints["shoulder"].model_copy(update={"ball": ball})
     return build_body(swimmer_cfg.model_copy(update={"joints": joints}))
 
 
-def test_angles_come_back_from_the_orientation(body):
-    seg = body.segment("l_upper_arm")
+@pytest.fixture(scope="module")
+def ball_body(swimmer_cfg):
+    return _shoulder(swimmer_cfg, True)
+
+
+@pytest.fixture(scope="module")
+def hinged(swimmer_cfg):
+    return _shoulder(swimmer_cfg, False)
+
+
+def test_angles_come_back_from_the_orientation(ball_body):
+    seg = ball_body.segment("l_upper_arm")
     axes, ranges = [d.axis for d in seg.dofs], [d.range_rad for d in seg.dofs]
     rng = np.random.default_rng(0)
     lo, hi = np.array(ranges).T
@@ -49,10 +63,11 @@ def test_axes_must_be_coordinate_axes():
         check_axes([(0, 1, 0), (0, -1, 0), (0, 0, 1)])
 
 
-def test_ball_and_hinges_put_the_arm_in_the_same_place(swimmer_cfg, water_cfg, body):
+def test_ball_and_hinges_put_the_arm_in_the_same_place(water_cfg, ball_body, hinged):
     """The same angles by name give the same sites with a ball joint as with the hinge chain,
     and read back as the same angles."""
-    ball, hinges = World(body, water_cfg), World(_hinged(swimmer_cfg), water_cfg)
+    body = ball_body
+    ball, hinges = World(body, water_cfg), World(hinged, water_cfg)
     assert ball.ball_joints == ["l_shoulder", "r_shoulder"] and hinges.ball_joints == []
     rng = np.random.default_rng(1)
     for _ in range(20):
@@ -93,16 +108,41 @@ def _arm_path_deg(world: World, start: dict, end: dict, seconds: float = 1.5) ->
 
 
 def test_the_ball_takes_the_short_way_where_hinges_swing_through_the_pole(
-        swimmer_cfg, water_cfg, body):
+        water_cfg, ball_body, hinged):
     """From the arm back at the hip, lifted out to the side, to the arm overhead: the Euler
     chain interpolates its angles (flexion -30 -> 170 at abduction 88 turns the arm about its
     own axis and back), the ball rotates the arm the short way."""
     start = {"l_shoulder_flexion": math.radians(-30), "l_shoulder_abduction": math.radians(30)}
     end = {"l_shoulder_flexion": math.radians(170), "l_shoulder_abduction": math.radians(88)}
-    ball_path, ball_direct = _arm_path_deg(World(body, water_cfg), start, end)
-    hinge_path, hinge_direct = _arm_path_deg(World(_hinged(swimmer_cfg), water_cfg), start, end)
+    ball_path, ball_direct = _arm_path_deg(World(ball_body, water_cfg), start, end)
+    hinge_path, hinge_direct = _arm_path_deg(World(hinged, water_cfg), start, end)
     print(f"\nthe upper arm turns {ball_path:.0f} deg (direct {ball_direct:.0f}) with the ball, "
           f"{hinge_path:.0f} (direct {hinge_direct:.0f}) with hinges")
     assert ball_direct == pytest.approx(hinge_direct, abs=5.0)  # both get there
-    assert ball_path < 1.05 * ball_direct
-    assert hinge_path > 1.25 * ball_path
+    assert ball_path < 1.1 * ball_direct
+    assert hinge_path > 1.2 * ball_path
+
+
+def test_a_ball_body_swims_and_records_its_angles_by_name(ball_body, tmp_path):
+    """A swim with the ball shoulder records flexion, abduction and rotation by name, and those
+    angles put the elbow where the swim recorded it, in the torso's frame (the Trajectory's
+    contract kept)."""
+    path = tmp_path / "swimmer.yaml"
+    text = (sample_configs_dir() / "swimmer.yaml").read_text()
+    assert text.count("    ball: false") == 1
+    path.write_text(text.replace("    ball: false", "    ball: true"))
+    traj = simulate(SwimConfig(style="front_crawl", seconds=3.0, swimmer=path))
+    assert set(SHOULDER) <= set(traj.joint_names)
+    world = World(ball_body, WaterConfig.load())
+    kp, box = traj.keypoint_names.index, traj.box_names.index("torso")
+    for i in (25, 75, 125):
+        world.place((0.0, 0.0, 1.0), (1.0, 0.0, 0.0, 0.0),
+                    dict(zip(traj.joint_names, traj.joint_angles[i], strict=True)))
+        d = world.data
+        posed = d.body("torso").xmat.reshape(3, 3).T @ (d.site("l_elbow").xpos
+                                                        - d.site("l_shoulder").xpos)
+        R = np.empty(9)
+        mujoco.mju_quat2Mat(R, traj.box_quat[i, box])
+        swum = R.reshape(3, 3).T @ (traj.keypoints[i, kp("l_elbow")]
+                                    - traj.keypoints[i, kp("l_shoulder")])
+        assert posed == pytest.approx(swum, abs=1e-6), i

@@ -43,16 +43,21 @@ def test_mirrored_joint_angles_give_mirrored_bodies(swimmer_cfg, water_cfg, join
                 assert Rr == pytest.approx(M @ Rl @ M, abs=1e-12), seg.name
 
 
-def test_servo_gains_scale_with_distal_mass(body, water_cfg):
+@pytest.mark.parametrize("ball", [False, True])
+def test_servo_gains_scale_with_distal_mass(swimmer_cfg, water_cfg, ball):
+    body = _with_ball(swimmer_cfg, ball)
     m, _ = build_model(body, water_cfg)
     distal = sum(body.segment(s).mass_kg for s in ("l_upper_arm", "l_forearm", "l_hand"))
     forearm = distal - body.segment("l_upper_arm").mass_kg
     assert m.actuator("l_elbow_flexion").gainprm[0] == pytest.approx(body.kp_per_kg * forearm)
-    # the shoulder's ball joint: the same stable PD's damping on each of its three DOFs
     dt = water_cfg.timestep_s
-    shoulder = m.joint("l_shoulder")
-    assert m.dof_damping[shoulder.dofadr[0]:shoulder.dofadr[0] + 3] == pytest.approx(
-        [(body.kv_per_kg + body.kp_per_kg * dt) * distal] * 3)
+    if ball:  # the same stable PD's damping on each of the ball's three DOFs
+        shoulder = m.joint("l_shoulder")
+        assert m.dof_damping[shoulder.dofadr[0]:shoulder.dofadr[0] + 3] == pytest.approx(
+            [(body.kv_per_kg + body.kp_per_kg * dt) * distal] * 3)
+    else:
+        assert m.actuator("l_shoulder_flexion").gainprm[0] == pytest.approx(
+            body.kp_per_kg * distal)
     hand = body.segment("l_hand").mass_kg
     assert m.actuator("l_wrist_flexion").gainprm[0] == pytest.approx(body.kp_per_kg * hand)
     # stable PD: the joint's damping is kv + kp dt
@@ -61,12 +66,20 @@ def test_servo_gains_scale_with_distal_mass(body, water_cfg):
     assert m.actuator("l_knee_flexion").forcerange[1] == 150.0
 
 
-def test_everything_is_named(body, water_cfg):
+def _with_ball(swimmer_cfg, ball: bool):
+    joints = dict(swimmer_cfg.joints)
+    joints["shoulder"] = joints["shoulder"].model_copy(update={"ball": ball})
+    return build_body(swimmer_cfg.model_copy(update={"joints": joints}))
+
+
+@pytest.mark.parametrize("ball", [False, True])
+def test_everything_is_named(swimmer_cfg, water_cfg, ball):
+    body = _with_ball(swimmer_cfg, ball)
     m, _ = build_model(body, water_cfg)
     assert {m.body(i).name for i in range(1, m.nbody)} == {s.name for s in body.segments}
     assert {m.site(i).name for i in range(m.nsite)} == {k.name for k in body.keypoints}
     balls = {s.joint_name: s for s in body.segments if s.ball}
-    assert set(balls) == {"l_shoulder", "r_shoulder"}  # the human joint set's shoulders
+    assert set(balls) == ({"l_shoulder", "r_shoulder"} if ball else set())
     hinges = {d.name for d in body.dofs} - {d.name for s in balls.values() for d in s.dofs}
     assert {m.actuator(i).name for i in range(m.nu)} == hinges
-    assert {int(m.jnt_type[m.joint(n).id]) for n in balls} == {mujoco.mjtJoint.mjJNT_BALL}
+    assert all(m.jnt_type[m.joint(n).id] == mujoco.mjtJoint.mjJNT_BALL for n in balls)
