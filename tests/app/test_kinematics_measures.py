@@ -426,3 +426,29 @@ def test_toe_vertical_range_of_a_known_kick():
     samples_per_kick = fig.rate_hz * fig.period / fig.kicks_per_leg
     slack = 2 * fig.kick_amp * (1 - math.cos(math.pi / samples_per_kick))
     assert all(0.4 - slack - 1e-9 <= v <= 0.4 for v in m.values)
+
+
+def test_the_cli_prints_the_table_and_writes_every_figure(tmp_path):
+    """``strokelab kinematics --trajectory T.npz``: the markdown table, every figure (per
+    cycle) in the JSON file, and a measure that failed shown as n/a with its reason."""
+    import json
+
+    from sim import SwimConfig, simulate
+    from tests.app.cli_runner import run_cli
+
+    path = simulate(SwimConfig(style="butterfly", distance_m=12.0)).save(tmp_path / "fly.npz")
+    out = tmp_path / "k.json"
+    r = run_cli("kinematics", "--trajectory", path, "--out", out)
+    assert r.exit_code == 0, r.output
+    assert r.stdout.startswith("| measure | fly | published |")
+    assert "| kicks per arm cycle |" in r.stdout
+    data = json.loads(out.read_text())
+    fly = data["styles"]["butterfly"]
+    assert fly["cycles_measured"] >= 2
+    kicks = fly["measures"]["kicks_per_cycle"]
+    assert len(kicks["values"]) == fly["cycles_measured"] and "median" in kicks
+    assert data["table"] == r.stdout.rstrip("\n")
+    for key, why in fly["errors"].items():
+        assert "cycle" in why or "found" in why, (key, why)
+    r = run_cli("kinematics", "--style", "butterfly", "--trajectory", path)
+    assert r.exit_code == 2 and "not both" in r.output
