@@ -477,7 +477,7 @@ def arm_phase_shares(s: Stroke) -> PhaseShares:
                                f"{s.cut.plan.names[j - 1]} phase's start in cycle {k} "
                                f"({a:.2f}-{b:.2f} s): the {s.cut.plan.names[j]} phase is "
                                "missing")
-        rows.append(tuple(100.0 * np.diff(np.r_[row, b]) / (b - a)))
+        rows.append(tuple(float(x) for x in 100.0 * np.diff(np.r_[row, b]) / (b - a)))
     mean = tuple(float(np.mean([r[j] for r in rows])) for j in range(len(s.phases)))
     return PhaseShares(tuple(n for n, _ in s.phases), mean, tuple(rows))
 
