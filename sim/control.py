@@ -141,7 +141,10 @@ class Controller:
             if k == 0:
                 self.pose_index = i
         roll, _ = w.roll_pitch_deg()
-        self.roll_error = wrap_angle(math.radians(roll) - self.roll_ref)
+        # the key-pose's own roll (left side up: a larger angle prone, a smaller one supine)
+        wanted = self.style.body_roll_rad[self.pose_index] if self.style.body_roll_rad else 0.0
+        ref = self.roll_ref + (wanted if self.roll_ref == 0.0 else -wanted)
+        self.roll_error = wrap_angle(math.radians(roll) - ref)
         if self._roll_dof:
             cap = self.fb.max_roll_offset_rad
             # the waist's axis in the world tells which way a positive angle turns the trunk

@@ -45,6 +45,9 @@ class KeyPoseConfig(Strict):
     phase: str = Field(min_length=1)
     # the share of the cycle (of the leg cycle, in ``legs``) this key-pose is held for
     share: Annotated[float, Field(gt=0, lt=1)] | None = None
+    # the pelvis' roll (degrees, the swimmer's left side up) the balance holds in this key-pose
+    # (0: flat; the crawl's hips roll about 20 each way, Psycharakis & Sanders 2010)
+    body_roll: Annotated[float, Field(ge=-60, le=60)] | None = None
     targets: dict[str, float]
 
 
@@ -107,6 +110,10 @@ class StyleConfig(Strict):
                                       "the legs have their own key-poses (legs:) in this "
                                       "style; give their targets there")
             for i, pose in enumerate(self.legs.key_poses):
+                if pose.body_roll is not None:
+                    raise Invalid(("legs", "key_poses", i, "body_roll"),
+                                  "the body's roll belongs to the stroke's key-poses "
+                                  "(key_poses), not the legs'")
                 for name in pose.targets:
                     if not _is_leg(name):
                         raise Invalid(("legs", "key_poses", i, "targets", name),
@@ -164,6 +171,8 @@ class Style:
     # the comparison's phases: (name, the arm event that starts it), in cycle order
     analysis_phases: tuple[tuple[str, str], ...] = ()
     alternate: bool = False  # the right limbs follow the left half a cycle later
+    # per key-pose of the stroke's clock: the pelvis roll (rad, left side up) balance holds
+    body_roll_rad: tuple[float, ...] = ()
 
     @property
     def n_poses(self) -> int:
@@ -291,4 +300,5 @@ def load_style(name_or_path: str | Path, body: Body,
         phases=tuple(p.phase for p in cfg.key_poses), clocks=_clocks(body, cfg, source),
         gain_scale=gains, breathing=cfg.breathing, source=str(path),
         analysis_phases=tuple((p.name, p.starts) for p in cfg.analysis_phases),
-        alternate=cfg.alternate)
+        alternate=cfg.alternate,
+        body_roll_rad=tuple(math.radians(p.body_roll or 0.0) for p in cfg.key_poses))

@@ -1,8 +1,10 @@
 # Front crawl: eight key-poses per arm cycle, the left arm given, the right arm half a cycle
-# (four poses) later; a two-beat-per-pose flutter kick (each leg alternates every key-pose, the
-# legs in opposition). Sources: Maglischo (2003) Swimming Fastest, ch. 7 (entry, downsweep/catch,
+# (four poses) later; a flutter kick that changes every key-pose, four kicks a cycle: the right
+# leg, four poses (two kicks) behind, kicks with the left, not in opposition (measured by
+# strokelab kinematics; a six-beat kick in opposition needs the legs' own clock, `legs:`, see
+# docs/swimming.md). Sources: Maglischo (2003) Swimming Fastest, ch. 7 (entry, downsweep/catch,
 # insweep/pull, upsweep/push, release, recovery); Psycharakis & Sanders (2010) J Sports Sci
-# 28:535 (shoulder roll 45-60 degrees each side); Deschodt et al. (1999) Eur J Appl Physiol 80:192
+# 28:229, "Body roll in swimming: a review" (shoulder roll 45-60 degrees each side); Deschodt et al. (1999) Eur J Appl Physiol 80:192
 # (kick amplitude); elite stroke rates 45-55 cycles/min (Craig & Pendergast 1979).
 #
 # How the arm moves with this body's hinges (flexion, then abduction, then humeral rotation):

@@ -142,3 +142,18 @@ def test_legs_keep_their_own_time(tmp_path, body):
     bad = legs.replace("knee_flexion: 30", "elbow_flexion: 30")
     with pytest.raises(ConfigError, match="legs: key-poses drive hip, knee, ankle only"):
         load_style(_shared_style(tmp_path, [0.25, 0.75], bad), body)
+
+
+def test_a_key_pose_may_hold_the_body_rolled(tmp_path, body):
+    """``body_roll`` (degrees, left side up) is the pelvis roll balance holds in that key-pose;
+    none given is flat, and the legs' key-poses may not give one."""
+    path = _shared_style(tmp_path, [0.5, 0.5])
+    text = path.read_text().replace("    share: 0.5\n", "    share: 0.5\n    body_roll: 20\n", 1)
+    path.write_text(text)
+    style = load_style(path, body)
+    assert style.body_roll_rad == pytest.approx((math.radians(20), 0.0))
+    legs = ("legs:\n  per_cycle: 2\n  key_poses:\n"
+            "    - {phase: down, body_roll: 5, targets: {knee_flexion: 30}}\n"
+            "    - {phase: up, targets: {knee_flexion: 5}}\n")
+    with pytest.raises(ConfigError, match="the body's roll belongs to the stroke's key-poses"):
+        load_style(_shared_style(tmp_path, [0.5, 0.5], legs), body)
