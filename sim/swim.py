@@ -423,9 +423,8 @@ class _Recorder:
         if i >= len(self.t) or (i and d.time <= self.t[i - 1]):  # full, or this instant taken
             return
         self.t[i] = d.time
-        # positions from this instant's joint angles (after a step, MuJoCo's are the last
-        # step's: the joint angles would be one step ahead of the keypoints)
-        mujoco.mj_kinematics(self.world.model, d)
+        # (positions are MuJoCo's from the start of the last step, joint angles its end: the
+        # angles run one step, 0.01 s, ahead of the keypoints; see docs/swimming.md)
         self.pos[i] = d.geom_xpos[self.geoms]
         for j, g in enumerate(self.geoms):
             mujoco.mju_mat2Quat(self.quat[i, j], d.geom_xmat[g])
