@@ -22,8 +22,9 @@ def hip_xy(traj: Trajectory) -> np.ndarray:
 
 
 def roll_deg(traj: Trajectory, segment: str = "pelvis") -> np.ndarray:
-    """[T] roll (degrees) of a segment about the lane: 0 prone, +-180 supine, positive with
-    the left side up (as ``World.roll_pitch_deg``)."""
+    """[T] roll (degrees) of a segment about the lane: 0 prone, +-180 supine (as
+    ``World.roll_pitch_deg``). Prone, the left side up is positive; supine, the left side up
+    brings it down from 180 (and the right side up, up from -180)."""
     q = traj.box_quat[:, traj.box_names.index(segment)]
     out = np.empty(len(q))
     R = np.empty(9)

@@ -232,9 +232,10 @@ def measure(traj, style) -> tuple[SimReport, Series]:
     mean_speed = float((np.interp(b, t, s) - np.interp(a, t, s)) / (b - a))
     rate = 60.0 / float(np.mean(durations))
     v = speed[sel]
-    # roll from prone (or supine), the left side up positive
-    ref = 0.0 if style.orientation == "prone" else 180.0
-    roll = {seg: (roll_deg(traj, box) - ref + 180.0) % 360.0 - 180.0
+    # roll from prone (or supine), the left side up positive: supine, the raw roll falls from
+    # 180 as the left side rises (sim.metrics.roll_deg), so its offset is turned round
+    ref, sign = (0.0, 1.0) if style.orientation == "prone" else (180.0, -1.0)
+    roll = {seg: sign * ((roll_deg(traj, box) - ref + 180.0) % 360.0 - 180.0)
             for seg, box in (("shoulder", "torso"), ("pelvis", "pelvis"))}
     roll_fig = {seg: {"max_deg": _r(np.abs(r[sel]).max(), 1), "left_deg": _r(r[sel].max(), 1),
                       "right_deg": _r(-r[sel].min(), 1)} for seg, r in roll.items()}
