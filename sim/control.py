@@ -76,6 +76,11 @@ class Controller:
         self._lungs = world.body.lungs[0] if world.body.lungs else None
         self.pose_index = -1
         self.cycle_index = 0
+        # the stroke's clock: the cycle now, when it began, and how many cycles came before;
+        # a change asked for (set_cycle) waits for the next cycle's start
+        self._cycle_s = style.cycle_duration_s
+        self._t0, self._cycles_before = 0.0, 0
+        self._next: tuple[int, float] | None = None
         self.roll_error = 0.0
         self.heading = 0.0  # the pelvis' heading averaged over the last cycle (rad, from +x)
         self.yaw_error = 0.0  # goal heading minus that
@@ -128,11 +133,37 @@ class Controller:
                 v[order.index(dof)] = off
         return v
 
+    @property
+    def cycle_duration_s(self) -> float:
+        """The cycle the swimmer strokes at now (the style's, until :meth:`set_cycle`)."""
+        return self._cycle_s
+
+    def set_cycle(self, cycle_s: float) -> None:
+        """Stroke at a cycle of ``cycle_s`` from the start of the next cycle on (the key-poses,
+        their shares and the breathing keep their places in the cycle)."""
+        if not (math.isfinite(cycle_s) and cycle_s > 0):
+            raise ValueError(f"a cycle must be a positive duration in seconds (got {cycle_s})")
+        now = self._cycles_before + (self.world.data.time - self._t0) / self._cycle_s
+        self._next = (math.floor(now) + 1, float(cycle_s))
+
+    def _stroke_time(self, t: float) -> float:
+        """Time on the style's own cycle: the stroke's progress (cycles done, and the share of
+        this one) times the style's cycle duration; ``t`` itself until the cycle changes."""
+        if self._next is None and self._t0 == 0.0:
+            return t  # never changed: exactly the swim's own clock
+        cycles = self._cycles_before + (t - self._t0) / self._cycle_s
+        if self._next is not None and cycles >= self._next[0]:
+            at, new = self._next  # the cycle that starts at the new duration, and it
+            self._t0 += (at - self._cycles_before) * self._cycle_s
+            self._cycles_before, self._cycle_s, self._next = at, new, None
+            cycles = self._cycles_before + (t - self._t0) / self._cycle_s
+        return cycles * self.style.cycle_duration_s
+
     def update(self) -> None:
         """Call before each step: key-pose from the clock, feedback from the state."""
         w, d = self.world, self.world.data
-        t = d.time
         cycle_s = self.style.cycle_duration_s
+        t = self._stroke_time(d.time)
         self.cycle_index = int(t // cycle_s)
         ctrl = self._ctrl
         for k, (clock, idx, poses) in enumerate(self._clocks):

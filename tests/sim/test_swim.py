@@ -87,3 +87,41 @@ def test_front_crawl_steers_to_a_target(target):
     print(f"\ntarget {target}: head ends {miss:.2f} m from it")
     assert traj.metadata["summary"]["reached_target"]
     assert miss <= 1.0
+
+
+def test_the_cycle_changes_at_the_next_cycle_start():
+    """Controller.set_cycle (the live swim's cycle control): the key-poses go on from the next
+    cycle's start at the new duration, without a jump in the cycle count."""
+    import itertools
+    import math
+
+    from sim.body import build_body
+    from sim.breathing import load_breathing
+    from sim.config import SwimmerConfig, WaterConfig
+    from sim.control import Controller
+    from sim.style import load_style
+    from sim.swim import SwimSettings
+    from sim.world import World
+
+    body = build_body(SwimmerConfig.load())
+    style = load_style("butterfly", body)
+    world = World(body, WaterConfig.load())
+    world.place((5.0, 0.0, 0.0))
+    breathing = load_breathing("off", style.n_poses, style.pose_duration_s, 610.0, 710.0)
+    c = Controller(world, style, breathing, (20.0, 0.0), SwimSettings.load().feedback())
+    T, new = style.cycle_duration_s, 0.8 * style.cycle_duration_s
+    starts = []  # times at which each cycle began
+    for step in range(round(5 * T / world.dt_s)):
+        c.update()
+        if step == round(1.3 * T / world.dt_s):
+            c.set_cycle(new)
+        if not starts or c.cycle_index != len(starts) - 1:
+            starts.append(world.data.time)
+        world.step()
+    d = [b - a for a, b in itertools.pairwise(starts)]
+    assert d[0] == pytest.approx(T, abs=0.011)  # cycle 1: the old duration, asked in the middle
+    assert d[1] == pytest.approx(T, abs=0.011)
+    assert all(x == pytest.approx(new, abs=0.011) for x in d[2:]), d
+    assert c.cycle_duration_s == new
+    with pytest.raises(ValueError, match="a cycle must be a positive duration"):
+        c.set_cycle(math.nan)
