@@ -31,8 +31,8 @@ from pydantic import Field
 
 from common import configio
 from common.configio import Invalid, Strict
-from sim.body import Body
-from sim.config import sample_configs_dir
+from sim.body import Body, build_body
+from sim.config import SwimmerConfig, sample_configs_dir
 from sim.errors import ConfigError
 from sim.pose import resolve_targets
 
@@ -96,6 +96,10 @@ class StyleConfig(Strict):
     key_poses: list[KeyPoseConfig] = Field(min_length=2)
     legs: LegsConfig | None = None
     analysis_phases: list[AnalysisPhaseConfig] = Field(default_factory=list)
+    # joints this style's key-poses were posed for as ball joints (swimmer.yaml `ball`): the
+    # path between key-poses differs from a hinge chain's, so a style tuned on one swims
+    # differently on the other; the swimmer config's own choice holds for the joints not named
+    ball_joints: list[str] = Field(default_factory=list)
 
     def check(self) -> None:
         _check_shares(self.key_poses, ("key_poses",))
@@ -275,6 +279,32 @@ def _clocks(body: Body, cfg: StyleConfig, source) -> tuple[Clock, ...]:
                        targets=tuple(tuple(p[n] for n in names) for p in poses),
                        per_cycle=per_cycle, lag=lag)
                  for names, poses, st, per_cycle, lag in groups)
+
+
+def body_for_style(swimmer: SwimmerConfig, name_or_path: str | Path,
+                   joint_set: str | None = None) -> Body:
+    """The body a style swims with: ``swimmer`` with the joints the style names in
+    ``ball_joints`` made ball joints (errors name the file and line: an unknown joint, or one
+    the joint set does not give all three DOFs)."""
+    path = style_path(name_or_path)
+    data, source = configio.read_yaml(path)
+    cfg = configio.validate(StyleConfig, data, source)
+    if not cfg.ball_joints:
+        return build_body(swimmer, joint_set)
+    joints = dict(swimmer.joints)
+    set_name = joint_set or swimmer.joint_set
+    for i, name in enumerate(cfg.ball_joints):
+        if name not in joints:
+            raise source.error(("ball_joints", i), f"unknown joint {name!r}; known: "
+                                                   f"{', '.join(sorted(joints))}")
+        given = swimmer.joint_sets.get(set_name, {}).get(name, {})
+        if len(joints[name].dofs) != 3 or set(given) != set(joints[name].dofs):
+            raise source.error(("ball_joints", i),
+                               f"{name} is a ball joint only with its three DOFs "
+                               f"({', '.join(joints[name].dofs)}); joint set {set_name!r} "
+                               f"gives {', '.join(given) or 'none'}")
+        joints[name] = joints[name].model_copy(update={"ball": True})
+    return build_body(swimmer.model_copy(update={"joints": joints}), joint_set)
 
 
 def load_style(name_or_path: str | Path, body: Body,

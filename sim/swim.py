@@ -20,7 +20,6 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from common import configio
 from common.configio import Invalid, Strict
 from common.progress import Progress, report
-from sim.body import build_body
 from sim.breathing import load_breathing
 from sim.config import (
     FluidModel,
@@ -31,7 +30,7 @@ from sim.config import (
 from sim.control import Controller, Feedback, TurnRates, identify_turn_rates, wrap_angle
 from sim.errors import ConfigError
 from sim.metrics import summarize
-from sim.style import load_style
+from sim.style import body_for_style, load_style
 from sim.trajectory import Trajectory
 from sim.world import PRONE_QUAT, World
 
@@ -216,7 +215,7 @@ def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory
                                   voxels_per_axis=config.voxels_per_axis)
     water_cfg = configio.override(water_cfg, "--fluid", fluid_model=config.fluid_model)
     settings = SwimSettings.load(config.settings)
-    body = build_body(swimmer_cfg)
+    body = body_for_style(swimmer_cfg, config.style)
     style = load_style(config.style, body, config.cycle_duration_s)
     lo, hi = settings.cycle_range_s
     if not lo <= style.cycle_duration_s <= hi:

@@ -1,81 +1,100 @@
-# Butterfly: both arms together (alternate: false, unsided joint names), two dolphin kicks per
-# arm cycle, the trunk (waist_flexion) and hips (hip_flexion) undulating.
+# Butterfly (issue 11): both arms together (alternate: false, unsided joint names), posed for the
+# ball-joint shoulder (swimmer.yaml joints.shoulder.ball: true): each key-pose's shoulder_flexion /
+# _abduction / _rotation are the Euler angles of the upper arm's orientation (sim/ball.py) and the
+# PD turns the arm the short way between them, so the recovery no longer unwinds at the gimbal pole.
+# Two dolphin kicks per arm cycle on the legs' own clock (legs: per_cycle 2).
 #
 # Sources for the poses and their timing:
-# - Maglischo, E. W. (2003), Swimming Fastest, ch. "Butterfly": the arm stroke as entry,
-#   outsweep (catch), insweep/pull, upsweep (push), release and a low, lateral recovery over the
-#   water; two kicks per cycle, the first downbeat at entry/outsweep, the second during the
-#   upsweep (push) so that it balances the lift of the chest.
+# - Maglischo, E. W. (2003), Swimming Fastest, ch. 9 "Butterfly": entry just outside shoulder
+#   width, outsweep to a catch with the elbows high, insweep under the chest with the elbow bent
+#   about 90 degrees, upsweep (push) past the hips, release and a low, lateral recovery over the
+#   water with the arms nearly straight; two kicks per cycle.
 # - Chollet, D., Seifert, L., Boulesteix, L., Carter, M. (2006), Arm to leg coordination in elite
-#   butterfly swimmers, Int J Sports Med 27:322-329: the timing of the two downbeats against the
-#   hands' entry/catch and push/exit.
+#   butterfly swimmers, Int J Sports Med 27:322-329: the four arm phases (entry and catch, pull,
+#   push, recovery) used by the comparison, and two leg undulations per arm cycle.
 # - Sanders, R. H., Cappaert, J. M., Devlin, R. K. (1995), Wave characteristics of butterfly
-#   swimming, J Biomech 28:9-16: the body wave runs from the chest through the hips to the feet;
-#   hips rise while the chest presses (waist extension), the hips flex at the downbeats.
-# - Barbosa, T. M. et al. (2005), Energy cost and intracyclic variation of the velocity of the
-#   centre of mass in butterfly stroke, Eur J Appl Physiol 93:519-523: the large within-cycle
-#   speed variation of butterfly (fast push, slow recovery/entry).
+#   swimming, J Biomech 28:9-16: the body wave from the chest through the hips; the back arches
+#   (waist extension) as the arms leave the water.
+# - Barbosa, T. M. et al. (2005), Eur J Appl Physiol 93:519-523: the large within-cycle speed
+#   variation of butterfly.
+# - Wadrzyk, L. et al. (2017), Human Movement 18(4):27; von Loebbecke et al. (2009), Hum Mov Sci
+#   28:99: toe amplitude of the dolphin kick about 0.46 m (target 0.35-0.6).
 #
-# How the arm loop is done with the model's shoulder hinges (flexion phi, then abduction theta):
-# the pull is a flexion sweep 180 -> ~0 (forward -> down -> back toward the feet) made wide
-# (abduction 50) so the hand path is shallower (less head-up pitching torque from a deep hand)
-# and starts with an outsweep at the surface (abduction opening at flexion ~170). The recovery
-# leaves the water up and back (flexion -60 with abduction rising to 90), unwinds at the gimbal
-# pole (abduction 90: arm straight out sideways, flexion -60 -> 180 only twists the arm) and
-# sweeps forward at shoulder height (abduction 90 -> 0 at flexion 180) with the elbow bent so that
-# the forearm and hand ride above the water (at flexion 180 elbow flexion lifts the forearm up).
+# Directions below are of the upper arm and forearm in the prone trunk frame (x to the head, y out
+# to the swimmer's left, z to the back, i.e. up), from the model's forward kinematics.
+# Tuned (CMA-ES over angles, shares, legs, cycle and shoulder gain, from a hand-posed start; score
+# = speed with penalties from app/analysis/kinematics.py) on 15 m swims, checked on 25 m (surface
+# drag, v = 8, 610/710 kg/m^3 torso): 1.63 m/s, reached, elbow at the deepest hands 117 deg (111-121),
+# 2 kicks every cycle, toe range 0.46 m, entry and exit labels within 6% and 4% of the hands.
+# What it does not do yet: the knee only moves 24-37 deg (published about 70 at its greatest):
+# the kick is driven from the hips (the flat-plate law makes knee bend cost calf drag); the second
+# downbeat starts as the arms recover, later than Maglischo's downbeat during the push; the body
+# still floats with ~20% above water.
 #
-# gain_scale shoulder 0.5: the servo's damping bounds the shoulder to ~7 rad/s at scale 1, and the
-# gimbal unwind adds ~240 deg of joint travel per cycle that a real shoulder does not have. At
-# scale 1 the recovery cannot finish inside a human cycle and drags through the water (25 m at
-# 0.38 m/s); 0.5 allows ~14 rad/s peak at the same 150 N m torque cap.
-#
-# Breathing: a breath every stroke (Table 4.1 pattern), the inhale in the recovery (exit state 4).
+# Cycle ~1.0 s: 60 strokes/min (elite 50-60). gain_scale shoulder 0.35: a lower kp lowers the
+# stable PD's damping (kp dt), so the arm turns faster (docs/swimming.md "Servo speed").
+# Breathing: a breath every stroke (Table 4.1 pattern).
+# posed for the ball-joint shoulder (sim/ball.py): this style's body has one whatever
+# swimmer.yaml says (the hinge chain's Euler paths swim these key-poses differently)
+ball_joints: [shoulder]
 orientation: prone
-cycle_duration_s: 1.25          # 48 strokes/min; elite 50-60, human range 1.2-1.6 s
+cycle_duration_s: 1.0073
 alternate: false
 breathing: butterfly_every_stroke
-gain_scale: {shoulder: 0.5}
+gain_scale: {shoulder: 0.347}
 # The comparison's phases (app/analysis, docs/analysis.md): each starts at a kinematic event of
-# the arms; the four arm phases of Chollet et al. (2006) butterfly coordination: entry and catch,
-# pull, push, recovery.
+# the arms; the four arm phases of Chollet et al. (2006) butterfly coordination.
 analysis_phases:
   - {name: entry, starts: entry}
   - {name: pull, starts: sweep_start}
   - {name: push, starts: under_shoulder}
   - {name: recovery, starts: exit}
 key_poses:
-  # arms streamlined forward after the entry; legs at the top of the upbeat
+  # entry: arms forward, hands just outside the shoulders (upper arm (0.98, 0.21, 0)), elbows
+  # straight; trunk slightly flexed as the chest presses down
   - phase: entry
-    targets: {shoulder_flexion: 180, shoulder_abduction: 0,
-              hip_flexion: -10, knee_flexion: 15, ankle_plantarflexion: 70}
-  # outsweep/catch: hands open wide just under the surface; first downbeat, chest pressed
-  # (waist extended) while the hips flex
+    share: 0.0605
+    targets: {shoulder_flexion: 0, shoulder_abduction: 168, shoulder_rotation: 0, elbow_flexion: 0, waist_flexion: 12}
+  # catch (outsweep and catch): upper arm still forward and level (0.95, 0.33, 0), elbow bent 88
+  # with humeral internal rotation 32 so the forearm points down and out (-0.15, 0.51, -0.84): the
+  # high-elbow catch
   - phase: catch
-    targets: {shoulder_flexion: 170, shoulder_abduction: 95,
-              waist_flexion: -20, hip_flexion: 30, knee_flexion: 20, ankle_plantarflexion: 70}
-  # pull: wide flexion sweep under the shoulders; hips rise (waist flexes), legs up
+    share: 0.168
+    targets: {shoulder_flexion: -1, shoulder_abduction: 161, shoulder_rotation: 32, elbow_flexion: 88, waist_flexion: 1}
+  # pull (insweep): upper arm out to the side and back (-0.45, 0.83, -0.34), forearm down and in
+  # (0.21, -0.25, -0.95): the hands sweep in under the chest, elbow about 90; the deepest hands
   - phase: pull
-    targets: {shoulder_flexion: 90, shoulder_abduction: 50,
-              waist_flexion: 30, hip_flexion: -10, knee_flexion: 15, ankle_plantarflexion: 70}
-  # push (upsweep) toward the thighs
+    share: 0.0635
+    targets: {shoulder_flexion: 37, shoulder_abduction: 56, shoulder_rotation: 28, elbow_flexion: 89, waist_flexion: -4}
+  # push (upsweep): arms back along the body, the elbow extending (26): the hands push back past
+  # the hips
   - phase: push
-    targets: {shoulder_flexion: -10, shoulder_abduction: 50,
-              waist_flexion: 30, hip_flexion: -10, knee_flexion: 15, ankle_plantarflexion: 70}
-  # exit/release: arms up and back out of the water, out to the side; second downbeat; back
-  # arched to lift the shoulders for the recovery (and the breath)
+    share: 0.1307
+    targets: {shoulder_flexion: 2, shoulder_abduction: 1, shoulder_rotation: 0, elbow_flexion: 26, waist_flexion: 6}
+  # exit (release): arms up and back out of the water, out to the side (-0.49, 0.63, 0.60); the
+  # back arches (waist extension 26) and lifts the shoulders for the recovery and the breath
   - phase: exit
-    targets: {shoulder_flexion: -60, shoulder_abduction: 90,
-              waist_flexion: -30, hip_flexion: 30, knee_flexion: 20, ankle_plantarflexion: 70}
-  # recovery: arms sideways, unwinding at the pole (flexion -60 -> 180 only twists the arm);
-  # held for two key-poses so the twist ends before the forward sweep starts
+    share: 0.1339
+    targets: {shoulder_flexion: -51, shoulder_abduction: 39, shoulder_rotation: 0, elbow_flexion: 10, waist_flexion: -26}
+  # recovery: arms swing forward low and straight over the water, out to the side
+  # (0.46, 0.87, 0.17)
   - phase: recovery
-    targets: {shoulder_flexion: 180, shoulder_abduction: 90,
-              waist_flexion: -30, hip_flexion: -10, knee_flexion: 15, ankle_plantarflexion: 70}
+    share: 0.1132
+    targets: {shoulder_flexion: 20, shoulder_abduction: 119, shoulder_rotation: 0, elbow_flexion: 2, waist_flexion: -29}
+  # recovery: arms forward and wide above the water (0.81, 0.42, 0.40), straight, toward the
+  # entry; held longest (a third of the cycle) while the body glides
   - phase: recovery
-    targets: {shoulder_flexion: 180, shoulder_abduction: 90,
-              waist_flexion: -30, hip_flexion: -10, knee_flexion: 15, ankle_plantarflexion: 70}
-  # forward swing to the entry at shoulder height, elbows bent so forearm and hand clear the water
-  - phase: entry
-    targets: {shoulder_flexion: 180, shoulder_abduction: 45, elbow_flexion: 30,
-              hip_flexion: -10, knee_flexion: 15, ankle_plantarflexion: 70}
+    share: 0.3302
+    targets: {shoulder_flexion: 26, shoulder_abduction: 155, shoulder_rotation: 0, elbow_flexion: 3, waist_flexion: -20}
+legs:
+  per_cycle: 2
+  key_poses:
+    # upbeat: hips extend a little (-4), knees bend (36), feet pointed
+    - phase: upbeat
+      share: 0.2914
+      targets: {hip_flexion: -4, knee_flexion: 36, ankle_plantarflexion: 70}
+    # kick (downbeat): hips flex (18) and the knees straighten partly (26): the legs beat down
+    # together, twice a cycle (per_cycle 2), the first during the catch
+    - phase: kick
+      share: 0.7086
+      targets: {hip_flexion: 18, knee_flexion: 26, ankle_plantarflexion: 70}

@@ -157,3 +157,25 @@ def test_a_key_pose_may_hold_the_body_rolled(tmp_path, body):
             "    - {phase: up, targets: {knee_flexion: 5}}\n")
     with pytest.raises(ConfigError, match="the body's roll belongs to the stroke's key-poses"):
         load_style(_shared_style(tmp_path, [0.5, 0.5], legs), body)
+
+
+def test_a_style_posed_for_a_ball_shoulder_gets_one(tmp_path, swimmer_cfg):
+    """``ball_joints`` names the joints a style's key-poses were posed for as ball joints: its
+    body has them, whatever swimmer.yaml says; a joint the joint set cannot make one is refused
+    at its line."""
+    from sim.style import body_for_style
+
+    path = _shared_style(tmp_path, [0.5, 0.5])
+    path.write_text(path.read_text() + "ball_joints: [shoulder]\n")
+    assert {s.joint_name for s in body_for_style(swimmer_cfg, path).segments if s.ball} == \
+        {"l_shoulder", "r_shoulder"}
+    plain = _shared_style(tmp_path / "..", [0.5, 0.5])  # no ball_joints: swimmer.yaml's
+    assert any(s.ball for s in body_for_style(swimmer_cfg, plain).segments) == \
+        swimmer_cfg.joints["shoulder"].ball
+    with pytest.raises(ConfigError, match=r":12: ball_joints.0: shoulder is a ball joint only "
+                                          r"with its three DOFs .* joint set 'thesis' gives "
+                                          r"flexion, abduction"):
+        body_for_style(swimmer_cfg, path, "thesis")
+    path.write_text(path.read_text().replace("[shoulder]", "[elbow_x]"))
+    with pytest.raises(ConfigError, match="ball_joints.0: unknown joint 'elbow_x'"):
+        body_for_style(swimmer_cfg, path)
