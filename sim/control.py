@@ -118,6 +118,20 @@ class Controller:
         self._line = (ux / norm, uy / norm)
         self._line_heading = math.atan2(uy, ux)
 
+    def set_target(self, target_xy_m: tuple[float, float]) -> None:
+        """Steer toward a new target (m, pool frame) from where the head is now: the line to
+        follow starts at the head; the heading loop's state (its integral of the style's own
+        turning) is kept."""
+        head = self.world.data.body("head").xpos
+        self.start = (float(head[0]), float(head[1]))
+        self.target = (float(target_xy_m[0]), float(target_xy_m[1]))
+        ux, uy = self.target[0] - self.start[0], self.target[1] - self.start[1]
+        norm = math.hypot(ux, uy) or 1.0
+        self._line = (ux / norm, uy / norm)
+        self._line_heading = math.atan2(uy, ux)
+        self._ring[:, 2] = 0.0  # the head is on the new line
+        self._ring_sum = self._ring.sum(axis=0)
+
     @staticmethod
     def _pattern_vector(pattern: Mapping[str, float], order: list[str]) -> np.ndarray:
         v = np.zeros(len(order))

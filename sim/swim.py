@@ -10,6 +10,7 @@ import logging
 import math
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated
 
@@ -204,11 +205,38 @@ def _turn_rates(key: str, identify: Callable[[], TurnRates]) -> TurnRates:
     return _TURN_RATES[key]
 
 
-def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory:
-    """Swim ``config.style`` until the target is reached (or ``seconds`` pass), or until a stop
-    rule ends it (``sample_configs/swim.yaml``); return the recorded Trajectory, its summary in
-    ``metadata["summary"]`` (with ``stop_reason`` and ``stop_detail``). Reports stage
-    ``"swim"`` in simulated seconds (:mod:`common.progress`), up to the time limit."""
+@dataclass
+class SwimSetup:
+    """Everything a swim needs before its first step (shared by :func:`simulate` and the live
+    swim of :mod:`sim.live`): the configs, the body, the style (its cycle checked against the
+    human range), the breathing pattern, the start and the target relative to it (m, pool
+    frame), the measured turn rates, and a fresh world with the swimmer placed at the start."""
+
+    config: SwimConfig
+    swimmer_cfg: SwimmerConfig
+    water_cfg: WaterConfig
+    settings: SwimSettings
+    body: object
+    style: object
+    breathing: object
+    feedback: Feedback
+    start: np.ndarray
+    target_rel: np.ndarray
+    flip_deg: float
+    rates: TurnRates
+    world: World
+
+    def controller(self, target_xy_m: tuple[float, float] | None = None) -> Controller:
+        """The controller of :attr:`world`, steering toward ``target_xy_m`` (default the
+        config's target)."""
+        target = tuple(self.start + self.target_rel) if target_xy_m is None else target_xy_m
+        return Controller(self.world, self.style, self.breathing, target, self.feedback,
+                          tuple(self.start), turn_rates=self.rates)
+
+
+def setup_swim(config: SwimConfig) -> SwimSetup:
+    """Load and check what ``config`` asks for and place the swimmer (see :class:`SwimSetup`);
+    measures the style's turn rates once per process (cached)."""
     swimmer_cfg = SwimmerConfig.load(config.swimmer)
     if config.height_m is not None:
         swimmer_cfg = swimmer_cfg.scaled(config.height_m)
@@ -233,7 +261,6 @@ def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory
     pool = water_cfg.pool
     start = np.array(settings.start_m, dtype=float)
     target_rel = _goal(config, settings, pool, start, style.name, style.cycle_duration_s)
-    target = start + target_rel
 
     lungs = body.lungs or (body.root.name, body.root.density_kg_m3, body.root.density_kg_m3)
     breathing = load_breathing(config.breathing or style.breathing, style.n_poses,
@@ -253,9 +280,20 @@ def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory
         fresh_world, style, breathing, feedback, tuple(start),
         settings.steering.identify_settle_s, settings.steering.identify_measure_s,
         math.radians(flip_deg * settings.steering.identify_max_roll_fraction)))
-    world = fresh_world()
-    controller = Controller(world, style, breathing, tuple(target), feedback, tuple(start),
-                            turn_rates=rates)
+    return SwimSetup(config, swimmer_cfg, water_cfg, settings, body, style, breathing,
+                     feedback, start, target_rel, flip_deg, rates, fresh_world())
+
+
+def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory:
+    """Swim ``config.style`` until the target is reached (or ``seconds`` pass), or until a stop
+    rule ends it (``sample_configs/swim.yaml``); return the recorded Trajectory, its summary in
+    ``metadata["summary"]`` (with ``stop_reason`` and ``stop_detail``). Reports stage
+    ``"swim"`` in simulated seconds (:mod:`common.progress`), up to the time limit."""
+    su = setup_swim(config)
+    world, style, settings, water_cfg = su.world, su.style, su.settings, su.water_cfg
+    start, target_rel, rates, feedback = su.start, su.target_rel, su.rates, su.feedback
+    target = start + target_rel
+    controller = su.controller()
 
     if config.seconds is not None:
         t_end = config.seconds
@@ -264,7 +302,7 @@ def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory
     n_steps = math.ceil(t_end / world.dt_s)
     every = max(1, round(1.0 / (settings.record_hz * world.dt_s)))
     rec = _Recorder(world, n_steps // every + 2)
-    stops = _StopRules(world, settings, style.orientation, flip_deg, start, target,
+    stops = _StopRules(world, settings, style.orientation, su.flip_deg, start, target,
                        aiming=config.seconds is None)
     stop = None
     wall = time.perf_counter()
@@ -291,12 +329,12 @@ def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory
     summary = summarize(traj, style, start=start, reached=reached,
                         realtime_factor=world.data.time / max(wall, 1e-9))
     summary.update(voxels_per_axis=water_cfg.voxels_per_axis,
-                   fluid_model=water_cfg.fluid_model, breathing=breathing.name,
+                   fluid_model=water_cfg.fluid_model, breathing=su.breathing.name,
                    stop_reason=reason, stop_detail=detail)
     traj.metadata.update(
         style=style.name, cycle_duration_s=style.cycle_duration_s,
         voxels_per_axis=water_cfg.voxels_per_axis, fluid_model=water_cfg.fluid_model,
-        breathing=breathing.name, orientation=style.orientation,
+        breathing=su.breathing.name, orientation=style.orientation,
         start_m=start.tolist(), target_m=target.tolist(), timestep_s=world.dt_s,
         steering={"own_turn_rate_deg_s": math.degrees(rates.own_rad_s),
                   "turn_rates_deg_s": {k: math.degrees(v)
@@ -305,7 +343,7 @@ def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory
                   "used": [k for k, v in rates.rates_rad_s.items()
                            if abs(v) >= feedback.min_turn_rate_rad_s]},
         config={"swim": config.model_dump(mode="json"),
-                "swimmer": swimmer_cfg.model_dump(mode="json"),
+                "swimmer": su.swimmer_cfg.model_dump(mode="json"),
                 "water": water_cfg.model_dump(mode="json"),
                 "settings": settings.model_dump(mode="json")},
         summary=summary)
