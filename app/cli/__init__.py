@@ -50,6 +50,7 @@ def _register() -> None:
     from app.cli.demo import demo
     from app.cli.render import render
     from app.cli.report import report
+    from app.cli.serve import serve
     from app.cli.swim import float_, model, simulate
     from app.cli.track import track
 
@@ -62,6 +63,7 @@ def _register() -> None:
     app.command()(analyze)
     app.command()(report)
     app.command()(demo)
+    app.command()(serve)
 
 
 _register()

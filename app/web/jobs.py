@@ -1,0 +1,156 @@
+"""The web app's job queue: analyses (and the reports of kept live swims) queued in the
+database and run on the executor's worker processes (:mod:`app.jobs`).
+
+An analysis goes ``queued`` -> ``running`` -> ``done`` | ``failed`` | ``cancelled``; its stage
+and overall progress (0-1) are written to the database at most every ``progress_interval_s``,
+which is what the pages' event streams read. At start-up an analysis left ``running`` by a
+server that stopped is marked failed, saying so, and the queued ones are submitted again.
+A cancelled or failed analysis' partial outputs are removed (the pipeline removes its own on
+SIGTERM; the folder goes too).
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import shutil
+import threading
+import time
+from pathlib import Path
+
+from app.jobs import Executor, Job
+from app.web import worker
+from app.web.store import Store
+
+log = logging.getLogger(__name__)
+
+RESTART_REASON = ("the server stopped while this analysis was running; delete it and "
+                  "upload the clip again")
+
+
+class JobQueue:
+    def __init__(self, store: Store, executor: Executor, data: Path,
+                 progress_interval_s: float = 0.5):
+        self.store, self.executor, self.data = store, executor, Path(data)
+        self.interval = progress_interval_s
+        self._jobs: dict[str, Job] = {}
+        self._lock = threading.Lock()
+        self._last_write: dict[str, float] = {}
+
+    # --- paths -----------------------------------------------------------------------------
+
+    def analysis_dir(self, id_: str) -> Path:
+        return self.data / "analyses" / id_
+
+    def out_dir(self, id_: str) -> Path:
+        return self.analysis_dir(id_) / "out"
+
+    # --- start-up --------------------------------------------------------------------------
+
+    def recover(self) -> None:
+        """After a restart: analyses left running failed (with the reason), queued ones
+        submitted again."""
+        for id_ in self.store.fail_running(RESTART_REASON):
+            log.warning("analysis %s was running when the server stopped: marked failed", id_)
+            shutil.rmtree(self.out_dir(id_), ignore_errors=True)
+        self.store.execute("UPDATE simulations SET report_status = ?, report_error = ? "
+                           "WHERE report_status IN (?, ?)",
+                           ("failed", "the server stopped while the report was made", "queued",
+                            "running"))
+        for row in self.store.query("SELECT id FROM analyses WHERE status = ? ORDER BY created",
+                                    ("queued",)):
+            self.submit(row["id"])
+
+    # --- analyses --------------------------------------------------------------------------
+
+    def submit(self, id_: str) -> None:
+        """Queue the analysis ``id_`` (its row is ``queued``) on the executor."""
+        row = self.store.analysis(id_)
+        cam = self.store.get("cameras", row["camera_id"]) if row["camera_id"] else None
+        model = self.store.get("models", row["model_id"])
+        job = self.executor.submit(
+            worker.run_analysis, row["video_path"], row["style"], str(self.out_dir(id_)),
+            model=model["path"], camera=cam["path"] if cam else None,
+            camera_name=cam["camera_name"] if cam else None, height_m=row["height_m"],
+            cache=str(self.data / "cache"),
+            on_start=lambda job: self._started(id_),
+            on_progress=lambda job, stage, done, total: self._progress(id_, stage, done, total),
+            on_done=lambda job: self._finished(id_, job))
+        with self._lock:
+            self._jobs[id_] = job
+
+    def _started(self, id_: str) -> None:
+        self.store.execute("UPDATE analyses SET status = ?, started = ?, stage = ? "
+                           "WHERE id = ? AND status = ?",
+                           ("running", time.time(), "starting", id_, "queued"))
+
+    def _progress(self, id_: str, stage: str, done: float, total: float | None) -> None:
+        frac = worker.overall(stage, done, total)
+        row = self.store.one("SELECT progress FROM analyses WHERE id = ?", (id_,))
+        if row is None:
+            return
+        frac = max(row["progress"] or 0.0, frac if frac is not None else 0.0)
+        self.store.execute("UPDATE analyses SET stage = ?, progress = ? WHERE id = ? AND "
+                           "status = ?", (stage, round(frac, 4), id_, "running"))
+
+    def _finished(self, id_: str, job: Job) -> None:
+        with self._lock:
+            self._jobs.pop(id_, None)
+        now = time.time()
+        if job.status == "done":
+            self.store.execute(
+                "UPDATE analyses SET status = ?, progress = 1, stage = ?, finished = ?, "
+                "summary = ?, error = NULL WHERE id = ? AND status IN (?, ?)",
+                ("done", "done", now, json.dumps(job.result, allow_nan=False), id_, "running",
+                 "queued"))
+            return
+        shutil.rmtree(self.out_dir(id_), ignore_errors=True)
+        if job.status == "cancelled":
+            self.store.execute("UPDATE analyses SET status = ?, finished = ?, error = ? "
+                               "WHERE id = ? AND status IN (?, ?)",
+                               ("cancelled", now, "cancelled by the user", id_, "running",
+                                "queued"))
+        else:
+            self.store.execute("UPDATE analyses SET status = ?, finished = ?, error = ? "
+                               "WHERE id = ? AND status IN (?, ?)",
+                               ("failed", now, job.error, id_, "running", "queued"))
+
+    def cancel(self, id_: str) -> bool:
+        """Cancel a queued or running analysis; False when it had finished."""
+        with self._lock:
+            job = self._jobs.get(id_)
+        if job is not None:
+            return job.cancel()
+        n = self.store.execute("UPDATE analyses SET status = ?, finished = ?, error = ? "
+                               "WHERE id = ? AND status IN (?, ?)",
+                               ("cancelled", time.time(), "cancelled by the user", id_,
+                                "queued", "running"))
+        return n > 0
+
+    def wait(self, id_: str, timeout: float | None = None) -> bool:
+        with self._lock:
+            job = self._jobs.get(id_)
+        return True if job is None else job.wait(timeout)
+
+    # --- reports of live swims -------------------------------------------------------------
+
+    def submit_sim_report(self, sim_id: str, trajectory: Path, out: Path) -> None:
+        self.store.update("simulations", sim_id, report_status="queued", report_progress=0.0,
+                          report_error=None)
+
+        def progress(job, stage, done, total):
+            frac = min(1.0, done / total) if total else 0.0
+            self.store.update("simulations", sim_id, report_status="running",
+                              report_stage=stage, report_progress=round(frac, 3))
+
+        def done(job):
+            if job.status == "done":
+                self.store.update("simulations", sim_id, report_status="done",
+                                  report_progress=1.0, report_stage="done")
+            else:
+                shutil.rmtree(out, ignore_errors=True)
+                self.store.update("simulations", sim_id, report_status=job.status,
+                                  report_error=job.error or job.status)
+
+        self.executor.submit(worker.run_sim_report, str(trajectory), str(out),
+                             on_progress=progress, on_done=done)
