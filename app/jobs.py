@@ -90,6 +90,7 @@ def _child(conn, fn, args, kwargs, interval_s: float) -> None:
 
     signal.signal(signal.SIGTERM, on_signal)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the server's Ctrl-C is the server's
+    _end_with_parent()
     last: dict[str, float] = {}
 
     def progress(stage: str, done: float, total: float | None) -> None:
@@ -112,6 +113,23 @@ def _child(conn, fn, args, kwargs, interval_s: float) -> None:
         conn.send(("failed", f"{type(e).__name__}: {e}"))
     finally:
         conn.close()
+
+
+def _end_with_parent(poll_s: float = 1.0) -> None:
+    """A thread that ends this worker (SIGTERM to itself: the job's cleanup runs) when the
+    process that started it is gone (killed with SIGKILL, say): no orphan keeps working."""
+    parent = os.getppid()
+
+    def watch():
+        while True:
+            time.sleep(poll_s)
+            if os.getppid() != parent:
+                log.warning("the parent process %d is gone: ending job process %d", parent,
+                            os.getpid())
+                os.kill(os.getpid(), signal.SIGTERM)
+                return
+
+    threading.Thread(target=watch, daemon=True, name="parent-watch").start()
 
 
 class LocalExecutor(Executor):

@@ -21,5 +21,3 @@ live:
   max_seconds: 300
   # Live simulations at once (each is one process with its own renderer).
   max_running: 2
-  # Where the swimmer starts, in metres before the camera's x along the lane (it swims past).
-  lead_m: 6.0

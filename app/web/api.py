@@ -509,7 +509,7 @@ def create_simulation(request: Request, body: Annotated[dict, Body(examples=[{
     params = LiveParams(style=style, cycle_s=cycle, breathing=breathing, fluid=fluid,
                         camera_path=cam["path"], camera_name=cam["camera_name"],
                         size=tuple(live.size), fps=live.fps, jpeg_quality=live.jpeg_quality,
-                        max_seconds=live.max_seconds, lead_m=live.lead_m)
+                        max_seconds=live.max_seconds)
     _check_swim(style, cycle)
     id_ = new_id()
     web.store.insert("simulations", {"id": id_, "style": style, "cycle_s": cycle,

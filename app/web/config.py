@@ -21,7 +21,6 @@ class LiveSettings(Strict):
     jpeg_quality: Annotated[int, Field(ge=10, le=100)]
     max_seconds: Annotated[float, Field(gt=0, le=3600)]
     max_running: Annotated[int, Field(ge=1, le=16)]
-    lead_m: Annotated[float, Field(ge=0, le=40)]
 
     def check(self) -> None:
         if self.size[0] % 2 or self.size[1] % 2:

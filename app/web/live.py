@@ -6,8 +6,9 @@ renders every frame through the chosen camera scaled to the stream's size, and s
 ``("frame", jpeg, state)`` to the server over a pipe; the server sends it ``("target", x, y)``
 (m, the simulation's pool frame) and ``("stop", keep_path)``. The swim is placed in the
 rendered pool as ``strokelab render --at-camera`` places a swim: on the centre line of the
-render config's lane, its start ``lead_m`` before the camera along the lane. A click (u, v)
-in the stream's pixels becomes a target by the camera's ray onto the water surface z = 0
+render config's lane; the camera follows it along the deck in steps (:func:`station`). A click
+(u, v) in the stream's pixels becomes a target by the ray of the camera that made the latest
+frame onto the water surface z = 0
 (:meth:`vision.camera.Camera.backproject`); a ray that misses the pool's water is refused.
 """
 
@@ -27,6 +28,14 @@ from common.errors import StrokelabError
 log = logging.getLogger(__name__)
 
 
+# The camera follows the swimmer in steps (one renderer per process, rebuilt at each step):
+# when the swimmer leaves the middle of the image (beyond STATION_EDGE of its width from either
+# side), the camera moves along the deck to see it STATION_AT of the width from the edge it
+# comes from.
+STATION_EDGE = 0.2
+STATION_AT = 0.25
+
+
 class MissedWater(StrokelabError):
     """A click whose ray does not land on the water of the pool."""
 
@@ -43,19 +52,39 @@ class LiveParams:
     fps: float
     jpeg_quality: int
     max_seconds: float
-    lead_m: float
 
 
-def placement(camera, start_xy_m, lead_m: float) -> np.ndarray:
-    """[3] m added to the simulation's pool frame to place the swim in the rendered pool: on
-    the render config's lane, its start ``lead_m`` before the camera's x."""
+def placement(start_xy_m) -> np.ndarray:
+    """[3] m added to the simulation's pool frame to place the swim in the rendered pool: its
+    start on the centre line of the render config's lane (x unchanged: both pools start at the
+    same wall)."""
     from vision.pool import load_pool
     from vision.render import load_render_config
 
     cfg = load_render_config()
     lanes = load_pool(cfg.pool).lane_centres_y()
-    return np.array([camera.position_m[0] - lead_m - start_xy_m[0],
-                     lanes[cfg.lane] - start_xy_m[1], 0.0])
+    return np.array([0.0, lanes[cfg.lane] - start_xy_m[1], 0.0])
+
+
+def moved(camera, dx_m: float):
+    """``camera`` moved ``dx_m`` along the lane (x), turned the same way: a camera operator
+    walking along the deck."""
+    R = camera.R
+    return camera.with_pose(camera.rvec, camera.tvec - R @ np.array([dx_m, 0.0, 0.0]))
+
+
+def station(camera, swimmer_m: np.ndarray, heading_x: float) -> float:
+    """How far along x to move ``camera`` so that the swimmer (pool point [3]) is seen
+    :data:`STATION_AT` of the image's width from the edge it comes from."""
+    w, h = camera.size
+    from vision.camera import Plane
+
+    px = camera.project(swimmer_m[None])[0]
+    v = float(np.clip(px[1], 0, h - 1)) if np.isfinite(px).all() else h / 2
+    ends = camera.backproject(np.array([[0.0, v], [w - 1.0, v]]), Plane.water_surface())
+    span = abs(ends[1, 0] - ends[0, 0]) if np.isfinite(ends).all() else 6.0
+    want_x = swimmer_m[0] + np.sign(heading_x or 1.0) * (0.5 - STATION_AT) * span
+    return float(want_x - camera.position_m[0])
 
 
 def stream_camera(params: LiveParams):
@@ -81,8 +110,8 @@ def _live_main(conn, params: LiveParams) -> None:
         live = LiveSwim(SwimConfig(style=params.style, seconds=params.max_seconds,
                                    cycle_duration_s=params.cycle_s, breathing=params.breathing,
                                    fluid_model=params.fluid))
-        camera = stream_camera(params)
-        offset = placement(camera, live.setup.start, params.lead_m)
+        base = stream_camera(params)
+        offset = placement(live.setup.start)
         cfg = load_render_config()
         pool = load_pool(cfg.pool)
 
@@ -92,51 +121,64 @@ def _live_main(conn, params: LiveParams) -> None:
                           b["box_quat"][None], b["box_half_size"], b["keypoint_names"],
                           b["keypoints"][None], offset)
 
-        renderer = Renderer(camera, motion(), pool, cfg)
+        def swimmer_m() -> np.ndarray:
+            x, y = live.state()["position_m"]
+            return np.array([x + offset[0], y + offset[1], 0.0])
+
+        dx = station(base, swimmer_m(), 1.0)
+        renderer = Renderer(moved(base, dx), motion(), pool, cfg)
     except Exception as e:  # a config the user chose that does not work, or no GL
         conn.send(("error", str(e)))
         conn.close()
         return
     conn.send(("ready", {"offset_m": offset.tolist(), "start_m": live.setup.start.tolist(),
-                         "size": list(camera.size)}))
+                         "size": list(base.size)}))
     step = 1.0 / params.fps
     wall0, sim0 = time.perf_counter(), live.time_s
     quality = [int(cv2.IMWRITE_JPEG_QUALITY), int(params.jpeg_quality)]
+    w = base.size[0]
     try:
-        with renderer:
-            while True:
-                while conn.poll():
-                    msg = conn.recv()
-                    if msg[0] == "target":
-                        try:
-                            live.set_target((msg[1], msg[2]))
-                        except StrokelabError as e:
-                            conn.send(("warning", str(e)))
-                    elif msg[0] == "stop":
-                        live.stop()
-                        keep = msg[1]
-                        if keep:
-                            live.trajectory().save(Path(keep))
-                        conn.send(("stopped", live.state(), keep))
-                        return
-                if live.swimming:
-                    live.advance(step)
-                renderer.motion = motion()
-                frame = renderer.render(live.time_s)
-                ok, jpeg = cv2.imencode(".jpg", frame.image, quality)
-                state = live.state()
-                conn.send(("frame", jpeg.tobytes() if ok else b"", state))
-                # real time at most: wait for the wall clock to catch up with the swim
-                ahead = (live.time_s - sim0) - (time.perf_counter() - wall0)
-                if not live.swimming:
-                    ahead = step
-                if ahead > 0:
-                    time.sleep(ahead)
-                else:
-                    wall0 -= ahead  # behind: slow motion rather than skipped frames
+        while True:
+            while conn.poll():
+                msg = conn.recv()
+                if msg[0] == "target":
+                    try:
+                        live.set_target((msg[1], msg[2]))
+                    except StrokelabError as e:
+                        conn.send(("warning", str(e)))
+                elif msg[0] == "stop":
+                    live.stop()
+                    keep = msg[1]
+                    if keep:
+                        live.trajectory().save(Path(keep))
+                    conn.send(("stopped", live.state(), keep))
+                    return
+            if live.swimming:
+                live.advance(step)
+            state = live.state()
+            u = renderer.camera.project(swimmer_m()[None])[0, 0]
+            if not (STATION_EDGE * w <= u <= (1 - STATION_EDGE) * w):  # the next station
+                heading_x = np.cos(np.radians(state["heading_deg"]))
+                dx = station(base, swimmer_m(), heading_x)
+                renderer.close()
+                renderer = Renderer(moved(base, dx), motion(), pool, cfg)
+            renderer.motion = motion()
+            frame = renderer.render(live.time_s)
+            ok, jpeg = cv2.imencode(".jpg", frame.image, quality)
+            state["camera_dx_m"] = round(dx, 4)
+            conn.send(("frame", jpeg.tobytes() if ok else b"", state))
+            # real time at most: wait for the wall clock to catch up with the swim
+            ahead = (live.time_s - sim0) - (time.perf_counter() - wall0)
+            if not live.swimming:
+                ahead = step
+            if ahead > 0:
+                time.sleep(ahead)
+            else:
+                wall0 -= ahead  # behind: slow motion rather than skipped frames
     except (BrokenPipeError, EOFError, OSError):
         pass  # the server went away
     finally:
+        renderer.close()
         conn.close()
 
 
@@ -146,7 +188,7 @@ class LiveSim:
 
     id: str
     params: LiveParams
-    camera: object  # the stream's camera
+    camera: object  # the stream's camera before it moves (the state says how far it moved)
     process: object = None
     conn: object = None
     status: str = "starting"  # starting | running | ended | stopped | failed
@@ -172,10 +214,11 @@ class LiveSim:
         from vision.pool import load_pool
         from vision.render import load_render_config
 
-        w, h = self.camera.size
+        camera = moved(self.camera, float(self.state.get("camera_dx_m", 0.0)))
+        w, h = camera.size
         if not (0 <= u <= w and 0 <= v <= h):
             raise MissedWater(f"the click ({u:g}, {v:g}) is outside the {w:g}x{h:g} px stream")
-        hit = self.camera.backproject(np.array([[u, v]], float), Plane.water_surface())[0]
+        hit = camera.backproject(np.array([[u, v]], float), Plane.water_surface())[0]
         if not np.isfinite(hit).all():
             raise MissedWater(f"the click ({u:g}, {v:g}) misses the water: its ray does not "
                               "come down to the surface (it looks above the horizon); click "

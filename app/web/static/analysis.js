@@ -123,14 +123,26 @@
     document.getElementById("phase-legend").innerHTML = phases.map((p) =>
       `<span><i class="sw" style="background:${colour(p)}"></i>${p}</span>`).join("");
 
-    // angles
+    // angles: the measurable ones first, the first fault's angle shown
+    const info = JSON.parse(document.getElementById("angle-info").textContent || "{}");
     const select = document.getElementById("angle");
-    const names = Object.keys(series.angles).filter((a) =>
-      series.angles[a].obs.some((v) => v !== null) || series.angles[a].ref.some((v) => v !== null));
-    const firstFault = document.querySelector("#faults tbody tr td:nth-child(2)");
-    names.forEach((a) => { const o = document.createElement("option"); o.value = a; o.textContent = a.replace(/_/g, " "); select.appendChild(o); });
-    const faultJoint = firstFault ? names.find((a) => firstFault.textContent.toLowerCase().includes(a.split("_").slice(1).join(" ")) ) : null;
-    if (faultJoint) select.value = faultJoint;
+    const has = (a) => series.angles[a].obs.some((v) => v !== null);
+    const names = Object.keys(series.angles).filter(has)
+      .sort((a, b) => ((info[b] || {}).measurable ? 1 : 0) - ((info[a] || {}).measurable ? 1 : 0));
+    names.forEach((a) => {
+      const o = document.createElement("option");
+      o.value = a;
+      o.textContent = a.replace(/_/g, " ") + ((info[a] || {}).measurable ? "" : " (not measurable here)");
+      select.appendChild(o);
+    });
+    const jump = document.querySelector("button.jump");
+    if (jump && jump.dataset.joint && names.includes(jump.dataset.joint)) select.value = jump.dataset.joint;
+    // angles are reported in their range (analysis.yaml); a turn past its end breaks the line
+    const wrap = (a, v) => {
+      if (v === null) return null;
+      const lo = ((info[a] || {}).range_deg || [-180, 180])[0];
+      return lo + ((((v - lo) % 360) + 360) % 360);
+    };
     select.addEventListener("change", draw);
 
     const timeline = document.getElementById("timeline");
@@ -175,8 +187,9 @@
       ctx = fit(plot);
       const W = plot.width, H = plot.height, s = dpr();
       ctx.clearRect(0, 0, W, H);
-      const a = series.angles[select.value];
-      if (!a) return;
+      const raw = series.angles[select.value];
+      if (!raw) return;
+      const a = {obs: raw.obs.map((v) => wrap(select.value, v)), ref: raw.ref.map((v) => wrap(select.value, v))};
       const vals = a.obs.concat(a.ref).filter((v) => v !== null);
       let lo = Math.min(...vals), hi = Math.max(...vals);
       if (!(hi > lo)) { lo -= 10; hi += 10; }
@@ -209,7 +222,10 @@
       ctx.strokeStyle = colour; ctx.lineWidth = width; ctx.beginPath();
       let pen = false;
       ys.forEach((v, i) => {
-        if (v === null) { pen = false; return; }
+        if (v === null || (i > 0 && ys[i - 1] !== null && Math.abs(v - ys[i - 1]) > 180)) {
+          pen = false;
+          if (v === null) return;
+        }
         if (pen) ctx.lineTo(X(i), Y(v)); else ctx.moveTo(X(i), Y(v));
         pen = true;
       });
