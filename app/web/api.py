@@ -573,7 +573,7 @@ def simulation_out(web, id_: str) -> dict:
                                   round(state["target_m"][1] + off[1], 4)]
     report_dir = web.data / "simulations" / id_ / "report"
     files = [n for n in SIM_FILES if n != "swim.npz" and (report_dir / n).is_file()]
-    if row["trajectory_path"]:
+    if row["trajectory_path"] or (sim is not None and sim.kept):
         files.append("swim.npz")
     return {"id": id_, "style": row["style"], "status": status, "error": error,
             "time_s": state.get("t_s"), "position_m": state.get("position_m"),
