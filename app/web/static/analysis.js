@@ -241,6 +241,12 @@
       return (m < 1.5 ? 1 : m < 3.5 ? 2 : m < 7.5 ? 5 : 10) * p;
     }
     window.addEventListener("resize", draw);
+    // open at the first complete cycle: the first frame both sides are compared
+    const start = parseInt(document.querySelector(".player").dataset.startFrame || "0", 10);
+    if (start > 0) {
+      const go = () => seekFrame(start);
+      if (master.readyState >= 1) go(); else master.addEventListener("loadedmetadata", go, {once: true});
+    }
     // a playing video moves the cursor smoothly, between timeupdate events
     (function tick() { if (!master.paused) draw(); requestAnimationFrame(tick); })();
     draw();

@@ -161,10 +161,10 @@ def _read_frames(url: str, n: int, timeout_s: float = 90.0) -> list[bytes]:
     return frames
 
 
-def click_for(state: dict, ahead_m: float, left_m: float, size=(960, 540)):
-    """(u, v): the stream pixel of the water ``ahead_m`` in front of and ``left_m`` to the
-    left of the swimmer (pool frame: it swims toward +x, its left is +y), through the deck
-    camera where the latest frame was made."""
+def click_for(state: dict, left_m: float = 3.0, size=(960, 540)):
+    """(u, v): a stream pixel of the water ``left_m`` to the left of the swimmer and as far
+    ahead of it (4 m at most) as the frame shows (pool frame: it swims toward +x, its left is
+    +y), through the deck camera where the latest frame was made."""
     from pathlib import Path
 
     from app.pipeline.render import video_camera
@@ -174,9 +174,14 @@ def click_for(state: dict, ahead_m: float, left_m: float, size=(960, 540)):
     cam = moved(video_camera(Path(DECK), None, size), state["camera_dx_m"])
     x, y = state["pool_position_m"]
     h = np.radians(state["heading_deg"])
-    p = np.array([[x + ahead_m * np.cos(h) - left_m * np.sin(h),
-                   y + ahead_m * np.sin(h) + left_m * np.cos(h), 0.0]])
-    return tuple(float(v) for v in cam.project(p)[0])
+    w, hh = size
+    for ahead_m in (4.0, 3.0, 2.0, 1.5, 1.0):
+        p = np.array([[x + ahead_m * np.cos(h) - left_m * np.sin(h),
+                       y + ahead_m * np.sin(h) + left_m * np.cos(h), 0.0]])
+        u, v = cam.project(p)[0]
+        if 20 <= u <= w - 20 and 20 <= v <= hh - 20:
+            return float(u), float(v)
+    raise AssertionError(f"no water {left_m} m left of the swimmer in the frame: {state}")
 
 
 @pytest.mark.slow
@@ -201,7 +206,7 @@ def test_a_live_swim_streams_turns_to_a_click_and_is_kept_as_a_report(server):
     while api.get(f"/api/simulations/{s['id']}").json()["time_s"] < 4:
         time.sleep(0.3)
     st = api.get(f"/api/simulations/{s['id']}").json()["state"]
-    u, v = click_for(st, 4.0, 3.0)
+    u, v = click_for(st)
     r = api.post(f"/api/simulations/{s['id']}/target", json={"u": u, "v": v})
     assert r.status_code == 200, r.text
     assert r.json()["pool_target_m"][1] > st["pool_position_m"][1] + 2.0  # to its left

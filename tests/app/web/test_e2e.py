@@ -1,0 +1,155 @@
+"""End to end in a real browser (Playwright driving Debian's chromium) against a real
+``python -m app serve`` process: a coach uploads a short synthetic clip, watches the
+progress reach done, sees the faults and the side-by-side playing, and seeks the video to move
+the plot's cursor; then swims the reference live through the deck camera and steers it with a
+click on the water. The pages' screenshots at tablet and laptop sizes go to docs/web/."""
+
+from __future__ import annotations
+
+import time
+
+import httpx
+import pytest
+
+from tests.app.web.conftest import REPO, Server
+from tests.app.web.test_flows import click_for
+
+SHOTS = REPO / "docs" / "web"
+SIZES = {"tablet": (1024, 768), "laptop": (1440, 900)}
+
+
+@pytest.fixture(scope="module")
+def srv(tmp_path_factory):
+    s = Server(tmp_path_factory.mktemp("e2e") / "data").start()
+    yield s
+    s.stop()
+
+
+def shoot(browser, url: str, name: str, ready: str | None = None, scroll_to: str | None = None):
+    """Screenshots of ``url`` at both sizes: docs/web/NAME-tablet.png, NAME-laptop.png."""
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    for size, (w, h) in SIZES.items():
+        page = browser.new_page(viewport={"width": w, "height": h})
+        try:
+            page.goto(url)
+            if ready:
+                page.wait_for_selector(ready, timeout=30_000)
+            page.wait_for_timeout(1200)
+            if scroll_to:
+                page.evaluate("(sel) => document.querySelector(sel).scrollIntoView("
+                              "{block: 'center'})", scroll_to)
+                page.wait_for_timeout(300)
+            page.screenshot(path=str(SHOTS / f"{name}-{size}.png"))
+        finally:
+            page.close()
+
+
+@pytest.mark.slow
+def test_a_coach_uploads_a_clip_and_reads_the_results(browser, srv, clip):
+    video, camera = clip
+    page = browser.new_page(viewport={"width": 1440, "height": 900})
+    errors = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.goto(srv.url + "/new")
+    page.fill("input[name=athlete]", "Mia Example")
+    page.select_option("select[name=style]", "front_crawl")
+    page.set_input_files("input[name=video]", str(video))
+    page.set_input_files("input[name=camera]", str(camera))
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(SHOTS / "new-laptop.png"))  # the filled form
+    page.click("#start")
+    page.wait_for_url("**/analyses/*", timeout=60_000)
+    id_ = page.url.rstrip("/").split("/")[-1]
+    # progress, pushed by the server (SSE): it moves while the job runs
+    page.wait_for_function("document.getElementById('progress') && "
+                           "document.getElementById('progress').value > 0.05",
+                           timeout=120_000)
+    page.screenshot(path=str(SHOTS / "progress-laptop.png"))
+    # done: the page reloads into the results
+    page.wait_for_selector("#faults", timeout=300_000)
+    assert httpx.get(f"{srv.url}/api/analyses/{id_}").json()["status"] == "done"
+    rows = page.locator("#faults tbody tr")
+    assert rows.count() >= 1
+    assert "elbow" in rows.first.inner_text().lower()  # the clip's known fault ranks first
+    # the side-by-side video plays
+    page.click("#play")
+    page.wait_for_function("!document.getElementById('sbs').paused && "
+                           "document.getElementById('sbs').currentTime > 0.3", timeout=20_000)
+    page.click("#play")
+    # seeking the video moves the plot's cursor to that frame
+    page.evaluate("() => { const v = document.getElementById('sbs'); v.pause(); "
+                  "v.currentTime = 2.0 + 0.5 / 30; }")
+    page.wait_for_function("document.getElementById('plot').dataset.cursorFrame === '60'",
+                           timeout=10_000)
+    # a fault jumps to its key frame
+    jump = page.locator("button.jump").first
+    key = jump.get_attribute("data-frame")
+    jump.click()
+    page.wait_for_function(f"document.getElementById('plot').dataset.cursorFrame === '{key}'",
+                           timeout=10_000)
+    # frame stepping
+    page.click("#fwd")
+    page.wait_for_function(f"document.getElementById('plot').dataset.cursorFrame === "
+                           f"'{int(key) + 1}'", timeout=10_000)
+    # the two videos side by side, synchronised
+    page.click("button.tab[data-view=sync]")
+    page.evaluate("() => { document.getElementById('obs').currentTime = 1.0; }")
+    page.wait_for_function("Math.abs(document.getElementById('ref').currentTime - 1.0) < 0.1",
+                           timeout=10_000)
+    assert not errors, errors
+    page.close()
+    shoot(browser, f"{srv.url}/analyses/{id_}", "results", ready="#faults")
+    shoot(browser, f"{srv.url}/analyses/{id_}", "results-angles", ready="#faults",
+          scroll_to="#plot")
+    shoot(browser, srv.url + "/", "home")
+
+
+@pytest.mark.slow
+def test_a_coach_steers_the_live_swimmer_with_a_click(browser, srv):
+    page = browser.new_page(viewport={"width": 1440, "height": 900})
+    page.goto(srv.url + "/live")
+    page.select_option("select[name=style]", "front_crawl")
+    page.select_option("select[name=camera]", "deck")
+    page.screenshot(path=str(SHOTS / "live-form-laptop.png"))
+    page.click("#live-form button[type=submit]")
+    page.wait_for_url("**/simulations/*", timeout=30_000)
+    sid = page.url.rstrip("/").split("/")[-1]
+    page.wait_for_function("document.getElementById('stream').naturalWidth === 960",
+                           timeout=90_000)
+    api = httpx.Client(base_url=srv.url, timeout=30)
+
+    def state():
+        return api.get(f"/api/simulations/{sid}").json()["state"]
+
+    end = time.monotonic() + 60
+    while (st := state()).get("t_s", 0) < 4:
+        assert time.monotonic() < end
+        time.sleep(0.3)
+    u, v = click_for(st)  # the water ahead, to the swimmer's left
+    page.locator("#stream").scroll_into_view_if_needed()
+    box = page.locator("#stream").bounding_box()
+    x, y = box["x"] + u * box["width"] / 960, box["y"] + v * box["height"] / 540
+    page.mouse.click(x, y)
+    page.wait_for_function("!document.getElementById('marker').hidden || "
+                           "!document.getElementById('sim-message').hidden", timeout=10_000)
+    assert page.locator("#sim-message").is_hidden(), page.locator("#sim-message").inner_text()
+    t0, h0 = st["t_s"], st["heading_deg"]
+    turned = -999.0
+    while (now := state())["t_s"] < t0 + 10:
+        turned = max(turned, now["heading_deg"] - h0)
+        time.sleep(0.3)
+    assert turned >= 5.0, f"the heading turned {turned:.1f} deg toward the click"
+    for size, (w, h) in SIZES.items():
+        p = page if size == "laptop" else browser.new_page(viewport={"width": w, "height": h})
+        if p is not page:
+            p.goto(page.url)
+            p.wait_for_function("document.getElementById('stream').naturalWidth === 960",
+                                timeout=30_000)
+            p.wait_for_timeout(1500)
+        p.screenshot(path=str(SHOTS / f"live-{size}.png"))
+        if p is not page:
+            p.close()
+    page.click("#discard")
+    page.wait_for_function("document.getElementById('sim-status').textContent === 'stopped'",
+                           timeout=30_000)
+    page.close()
