@@ -32,8 +32,8 @@ log = logging.getLogger(__name__)
 # when the swimmer leaves the middle of the image (beyond STATION_EDGE of its width from either
 # side), the camera moves along the deck to see it STATION_AT of the width from the edge it
 # comes from.
-STATION_EDGE = 0.2
-STATION_AT = 0.25
+STATION_EDGE = 0.1
+STATION_AT = 0.15
 
 
 class MissedWater(StrokelabError):
