@@ -53,6 +53,18 @@ class Web:
     def styles(self) -> list[str]:
         return sorted(p.stem for p in (sample_configs_dir() / "styles").glob("*.yaml"))
 
+    def style_source(self, value: str, field: str = "style") -> tuple[str, str]:
+        """(path of the style file, its name to show) of a shipped style's name or the id of
+        a style of the library (the key-pose editor's); a clear error otherwise."""
+        value = (value or "").strip()
+        if value in self.styles():
+            return str(sample_configs_dir() / "styles" / f"{value}.yaml"), value
+        row = self.store.get("styles", value)
+        if row is not None and Path(row["path"]).is_file():
+            return row["path"], row["name"]
+        raise StrokelabError(f"{field} {value!r}: not a style of this server; choose one of "
+                             f"{', '.join(self.styles())} or a style of the library")
+
     def remove_expired_videos(self, now: float | None = None) -> list[str]:
         """Delete the uploaded videos of analyses whose report is older than
         ``retention_days`` (the outputs stay); their ids."""

@@ -69,7 +69,8 @@ class JobQueue:
         cam = self.store.get("cameras", row["camera_id"]) if row["camera_id"] else None
         model = self.store.get("models", row["model_id"])
         job = self.executor.submit(
-            worker.run_analysis, row["video_path"], row["style"], str(self.out_dir(id_)),
+            worker.run_analysis, row["video_path"], row["style_path"] or row["style"],
+            str(self.out_dir(id_)),
             model=model["path"], camera=cam["path"] if cam else None,
             camera_name=cam["camera_name"] if cam else None, height_m=row["height_m"],
             cache=str(self.data / "cache"),

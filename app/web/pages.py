@@ -43,9 +43,17 @@ def athlete(request: Request, id: str):
 @router.get("/new", response_class=HTMLResponse)
 def new_analysis(request: Request):
     web = request.app.state.web
-    return _page(request, "new.html", styles=web.styles(), cameras=api.cameras(request),
+    return _page(request, "new.html", styles=web.styles(), library=api.library_styles(request),
+                 cameras=api.cameras(request),
                  models=api.models(request), athletes=api.athletes(request),
                  max_mb=web.config.max_upload_mb)
+
+
+@router.get("/editor", response_class=HTMLResponse)
+def editor(request: Request, style: str = "front_crawl"):
+    web = request.app.state.web
+    return _page(request, "editor.html", styles=web.styles(), base=style,
+                 library=api.library_styles(request), athletes=api.athletes(request))
 
 
 @router.get("/models", response_class=HTMLResponse)
@@ -88,7 +96,8 @@ def compare(request: Request, a: str, b: str):
 def live(request: Request):
     web = request.app.state.web
     cams = [c for c in api.cameras(request) if c["medium"] == "air"]
-    return _page(request, "live.html", styles=web.styles(), cameras=cams,
+    return _page(request, "live.html", styles=web.styles(), library=api.library_styles(request),
+                 cameras=cams,
                  size=web.config.live.size)
 
 

@@ -25,7 +25,7 @@ from common.errors import StrokelabError
 
 log = logging.getLogger(__name__)
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 ID_RE = re.compile(r"^[0-9a-f]{32}$")
 STATUSES = ("queued", "running", "done", "failed", "cancelled")
 
@@ -56,6 +56,12 @@ MIGRATIONS: dict[int, str] = {
         created REAL NOT NULL, stopped REAL, trajectory_path TEXT,
         report_status TEXT, report_stage TEXT, report_progress REAL, report_error TEXT,
         state TEXT);
+    """,
+    2: """
+    CREATE TABLE styles (
+        id TEXT PRIMARY KEY, athlete_id TEXT REFERENCES athletes(id), name TEXT NOT NULL,
+        base TEXT NOT NULL, path TEXT NOT NULL, created REAL NOT NULL);
+    ALTER TABLE analyses ADD COLUMN style_path TEXT;
     """,
 }
 
@@ -171,4 +177,4 @@ class Store:
         return [r["id"] for r in rows]
 
 
-TABLES = ("athletes", "models", "cameras", "analyses", "simulations")
+TABLES = ("athletes", "models", "cameras", "analyses", "simulations", "styles")

@@ -6,6 +6,7 @@
   const err = document.getElementById("form-error");
   const params = new URLSearchParams(location.search);
   if (params.get("athlete")) form.athlete.value = params.get("athlete");
+  if (params.get("style")) form.style.value = params.get("style");
   form.addEventListener("submit", (ev) => {
     ev.preventDefault();
     sl.showError(err, "");
