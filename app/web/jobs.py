@@ -57,6 +57,9 @@ class JobQueue:
                            "WHERE report_status IN (?, ?)",
                            ("failed", "the server stopped while the report was made", "queued",
                             "running"))
+        self.store.execute("UPDATE simulations SET status = ?, error = ? WHERE status IN "
+                           "(?, ?, ?)", ("stopped", "the server stopped during this live swim",
+                                         "starting", "running", "ended"))
         for row in self.store.query("SELECT id FROM analyses WHERE status = ? ORDER BY created",
                                     ("queued",)):
             self.submit(row["id"])

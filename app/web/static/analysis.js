@@ -118,7 +118,7 @@
 
     // phases
     const phases = [];
-    series.phase.forEach((p) => { if (p && !phases.includes(p)) phases.push(p); });
+    series.phase.concat(series.r_phase || []).forEach((p) => { if (p && !phases.includes(p)) phases.push(p); });
     const colour = (p) => PHASE_COLOURS[phases.indexOf(p) % PHASE_COLOURS.length];
     document.getElementById("phase-legend").innerHTML = phases.map((p) =>
       `<span><i class="sw" style="background:${colour(p)}"></i>${p}</span>`).join("");
@@ -170,18 +170,27 @@
     function draw() {
       const f = frameOf(master.currentTime);
       document.getElementById("clock").textContent = `frame ${f} · ${master.currentTime.toFixed(2)} s`;
-      document.getElementById("phase-now").textContent = series.phase[f] || "";
+      const lp = series.phase[f], rp = (series.r_phase || [])[f];
+      document.getElementById("phase-now").textContent =
+        lp || rp ? `L: ${lp || "—"} · R: ${rp || "—"}` : "";
       plot.dataset.cursorFrame = String(f);
       // timeline
       let ctx = fit(timeline);
       const w = timeline.width, h = timeline.height;
       ctx.clearRect(0, 0, w, h);
-      for (let i = 0; i < T; i++) {
-        const p = series.phase[i];
-        ctx.fillStyle = p ? colour(p) : "#e9ecef";
-        const x0 = xOf(i - 0.5, w), x1 = xOf(i + 0.5, w);
-        ctx.fillRect(x0, 4, Math.max(1, x1 - x0 + 0.5), h - 8);
-      }
+      // two rows: the left arm's phases, the right arm's (each cut at its own events)
+      const rowH = (h - 10) / 2;
+      [series.phase, series.r_phase || series.phase].forEach((row, k) => {
+        const y = 3 + k * (rowH + 4);
+        ctx.fillStyle = "#66727f"; ctx.font = `${11 * dpr()}px system-ui, sans-serif`;
+        ctx.fillText(k ? "R arm" : "L arm", 2 * dpr(), y + rowH * 0.75);
+        for (let i = 0; i < T; i++) {
+          const p = row[i];
+          ctx.fillStyle = p ? colour(p) : "#e9ecef";
+          const x0 = xOf(i - 0.5, w), x1 = xOf(i + 0.5, w);
+          ctx.fillRect(x0, y, Math.max(1, x1 - x0 + 0.5), rowH);
+        }
+      });
       cursor(ctx, xOf(f, w), h);
       // plot
       ctx = fit(plot);
@@ -196,10 +205,11 @@
       const pad = 0.08 * (hi - lo); lo -= pad; hi += pad;
       const yOf = (v) => M.t * s + (H - (M.t + M.b) * s) * (1 - (v - lo) / (hi - lo));
       const X = (i) => xOf(i, W);
-      // phase bands
+      // phase bands: the phases of the arm this angle is judged in
+      const shade = ((info[select.value] || {}).arm === "r" && series.r_phase) ? series.r_phase : series.phase;
       for (let i = 0; i < T; i++) {
-        if (!series.phase[i]) continue;
-        ctx.fillStyle = colour(series.phase[i]) + "22";
+        if (!shade[i]) continue;
+        ctx.fillStyle = colour(shade[i]) + "22";
         ctx.fillRect(X(i - 0.5), M.t * s, X(i + 0.5) - X(i - 0.5) + 0.5, H - (M.t + M.b) * s);
       }
       // axes
