@@ -184,9 +184,11 @@ def create_app(data: Path, *, token: str | None = None, config: WebConfig | None
         return JSONResponse({"detail": f"internal error ({type(exc).__name__}); the server log "
                                        "has the details"}, status_code=500)
 
-    from app.web import api, pages
+    from app.web import api, api_editor, api_live, pages
 
     app.include_router(api.router)
+    app.include_router(api_live.router)
+    app.include_router(api_editor.router)
     app.include_router(pages.router)
     app.mount("/static", StaticFiles(directory=HERE / "static"), name="static")
     return app

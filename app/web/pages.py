@@ -9,7 +9,7 @@ from fastapi import APIRouter, HTTPException, Request
 from fastapi.responses import HTMLResponse
 from fastapi.templating import Jinja2Templates
 
-from app.web import api
+from app.web import api, api_editor, api_live
 from app.web.store import valid_id
 
 router = APIRouter(include_in_schema=False)
@@ -43,8 +43,8 @@ def athlete(request: Request, id: str):
 @router.get("/new", response_class=HTMLResponse)
 def new_analysis(request: Request):
     web = request.app.state.web
-    return _page(request, "new.html", styles=web.styles(), library=api.library_styles(request),
-                 cameras=api.cameras(request),
+    return _page(request, "new.html", styles=web.styles(),
+                 library=api_editor.library_styles(request), cameras=api.cameras(request),
                  models=api.models(request), athletes=api.athletes(request),
                  max_mb=web.config.max_upload_mb)
 
@@ -53,7 +53,7 @@ def new_analysis(request: Request):
 def editor(request: Request, style: str = "front_crawl"):
     web = request.app.state.web
     return _page(request, "editor.html", styles=web.styles(), base=style,
-                 library=api.library_styles(request), athletes=api.athletes(request))
+                 library=api_editor.library_styles(request), athletes=api.athletes(request))
 
 
 @router.get("/models", response_class=HTMLResponse)
@@ -96,13 +96,13 @@ def compare(request: Request, a: str, b: str):
 def live(request: Request):
     web = request.app.state.web
     cams = [c for c in api.cameras(request) if c["medium"] == "air"]
-    return _page(request, "live.html", styles=web.styles(), library=api.library_styles(request),
-                 cameras=cams,
+    return _page(request, "live.html", styles=web.styles(),
+                 library=api_editor.library_styles(request), cameras=cams,
                  size=web.config.live.size)
 
 
 @router.get("/simulations/{id}", response_class=HTMLResponse)
 def simulation(request: Request, id: str):
     web = request.app.state.web
-    s = api.simulation_out(web, id)
+    s = api_live.simulation_out(web, id)
     return _page(request, "simulation.html", s=s, size=web.config.live.size)
