@@ -115,19 +115,27 @@ def _child(conn, fn, args, kwargs, interval_s: float) -> None:
         conn.close()
 
 
-def _end_with_parent(poll_s: float = 1.0) -> None:
-    """A thread that ends this worker (SIGTERM to itself: the job's cleanup runs) when the
-    process that started it is gone (killed with SIGKILL, say): no orphan keeps working."""
+def _end_with_parent(poll_s: float = 0.2, grace_s: float = 10.0) -> None:
+    """End this worker when the process that started it is gone (killed with SIGKILL, say), so
+    that no orphan keeps working: SIGTERM to itself (the job's cleanup runs), and if it is still
+    alive ``grace_s`` later (stuck in a C call), exit. On Linux the kernel sends the SIGTERM at
+    once (``PR_SET_PDEATHSIG``); a thread watches the parent everywhere else too."""
     parent = os.getppid()
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGTERM, 0, 0, 0)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
 
     def watch():
-        while True:
+        while os.getppid() == parent:
             time.sleep(poll_s)
-            if os.getppid() != parent:
-                log.warning("the parent process %d is gone: ending job process %d", parent,
-                            os.getpid())
-                os.kill(os.getpid(), signal.SIGTERM)
-                return
+        log.warning("the parent process %d is gone: ending job process %d", parent, os.getpid())
+        os.kill(os.getpid(), signal.SIGTERM)
+        time.sleep(grace_s)
+        os._exit(1)
 
     threading.Thread(target=watch, daemon=True, name="parent-watch").start()
 

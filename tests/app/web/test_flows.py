@@ -139,10 +139,14 @@ def test_a_job_in_flight_when_the_server_dies_is_failed_on_restart(server, clip)
     a = httpx.get(f"{again.url}/api/analyses/{id_}", timeout=10).json()
     assert a["status"] == "failed"
     assert a["error"].startswith("the server stopped while this analysis was running")
-    assert not (srv.data / "analyses" / id_ / "out").exists()
-    # the orphaned worker ended too: nothing writes there again
-    time.sleep(3)
-    assert not (srv.data / "analyses" / id_ / "out").exists()
+    # the orphaned worker ends too (it notices its server is gone), removing what it wrote
+    out = srv.data / "analyses" / id_ / "out"
+    end = time.monotonic() + 30
+    while out.exists() and time.monotonic() < end:
+        time.sleep(0.2)
+    assert not out.exists()
+    time.sleep(2)
+    assert not out.exists()  # nothing writes there again
 
 
 def _read_frames(url: str, n: int, timeout_s: float = 90.0) -> list[bytes]:
