@@ -6,6 +6,7 @@ wherever the coach taps the water::
     live = LiveSwim(SwimConfig(style="front_crawl", seconds=120))
     live.advance(0.05)                  # simulated seconds
     live.set_target((20.0, 3.0))        # m, pool frame of the simulation (x down the lane)
+    live.set_cycle(1.6)                 # s per stroke cycle, from the next cycle's start
     live.state()                        # {"t_s", "position_m", "heading_deg", ...}
     traj = live.trajectory()            # the swim so far, as simulate() records it
 
@@ -47,6 +48,7 @@ class LiveSwim:
         self._stops = _StopRules(self.world, su.settings, su.style.orientation, su.flip_deg,
                                  su.start, np.array(self.target_m), aiming=False)
         self._wall_s = 0.0
+        self.cycle_changes: list[tuple[float, float]] = []  # (asked at s, new cycle s)
         self.stop_reason: str | None = None
         self.stop_detail: str | None = None
 
@@ -105,10 +107,33 @@ class LiveSwim:
         self.controller.set_target((x, y))
         self.target_m = (x, y)
 
+    def set_cycle(self, cycle_s: float) -> None:
+        """Stroke at ``cycle_s`` seconds per cycle from the start of the next cycle on
+        (:meth:`sim.control.Controller.set_cycle`: the key-poses, their shares and the
+        breathing keep their places in the cycle). A cycle outside the swim settings'
+        ``cycle_range_s`` (sample_configs/swim.yaml) is refused (:class:`ConfigError`)."""
+        lo, hi = self.setup.settings.cycle_range_s
+        try:
+            value = float(cycle_s)
+        except (TypeError, ValueError):
+            raise ConfigError(f"cycle {cycle_s!r}: give seconds per stroke cycle") from None
+        if not (math.isfinite(value) and lo <= value <= hi):
+            raise ConfigError(f"cycle {value:g} s is outside the human range of {lo:g}-{hi:g} s "
+                              "for a stroke cycle (cycle_range_s in sample_configs/swim.yaml)")
+        self.controller.set_cycle(value)
+        self.cycle_changes.append((round(self.time_s, 4), value))
+
+    @property
+    def cycle_s(self) -> float:
+        """The cycle the swimmer strokes at now (s; a change waits for the next cycle)."""
+        return float(self.controller.cycle_duration_s)
+
     def state(self) -> dict:
         """Where the swimmer is: ``t_s``, ``position_m`` [x, y] of the pelvis, ``heading_deg``
         (the pelvis' heading averaged over the last stroke cycle, counter-clockwise from +x),
-        ``speed_mps`` (the pelvis' horizontal speed), ``cycle``, ``key_pose``, ``target_m``,
+        ``speed_mps`` (the pelvis' horizontal speed), ``cycle`` (index), ``cycle_s`` (the
+        cycle stroked now, s), ``cycle_asked_s`` (the last one asked for by :meth:`set_cycle`,
+        which starts with the next cycle; None until then), ``key_pose``, ``target_m``,
         ``swimming`` and, once it ended, ``stop_reason`` and ``stop_detail``."""
         d = self.world.data
         root = self.world.body.root.name
@@ -123,7 +148,9 @@ class LiveSwim:
                 "position_m": [round(float(pos[0]), 4), round(float(pos[1]), 4)],
                 "heading_deg": round(math.degrees(c.heading), 3),
                 "speed_mps": round(float(np.hypot(vel[3], vel[4])), 4),
-                "cycle": int(c.cycle_index), "key_pose": int(c.pose_index),
+                "cycle": int(c.cycle_index), "cycle_s": round(self.cycle_s, 4),
+                "cycle_asked_s": self.cycle_changes[-1][1] if self.cycle_changes else None,
+                "key_pose": int(c.pose_index),
                 "phase": (self.setup.style.phases[c.pose_index]
                           if 0 <= c.pose_index < len(self.setup.style.phases) else None),
                 "target_m": [round(v, 4) for v in self.target_m],
@@ -148,7 +175,8 @@ class LiveSwim:
 
     def trajectory(self) -> Trajectory:
         """The swim so far as a Trajectory, with the metadata :func:`simulate` writes (the
-        config's ``seconds`` is the time swum)."""
+        config's ``seconds`` is the time swum; ``cycle_changes`` lists the :meth:`set_cycle`
+        calls as [asked at s, cycle s])."""
         su, style = self.setup, self.setup.style
         traj = self._rec.trajectory(style)
         if len(traj.t) < 2:
@@ -167,6 +195,7 @@ class LiveSwim:
             breathing=su.breathing.name, orientation=style.orientation,
             start_m=su.start.tolist(), target_m=list(self.target_m),
             timestep_s=self.world.dt_s, live=True,
+            cycle_changes=[list(c) for c in self.cycle_changes],
             config={"swim": swum.model_dump(mode="json"),
                     "swimmer": su.swimmer_cfg.model_dump(mode="json"),
                     "water": water.model_dump(mode="json"),

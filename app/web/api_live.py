@@ -1,11 +1,12 @@
 """The live mode's API (``/api/simulations``): a simulation-only swim in its own process
 (:mod:`app.web.live`), its MJPEG stream, its state, a click on the water as its target, and
-stop (keep the swim, make its report)."""
+a new cycle (from the next cycle's start), stop (keep the swim, make its report)."""
 
 from __future__ import annotations
 
 import asyncio
 import json
+import math
 import time
 from pathlib import Path
 from typing import Annotated
@@ -128,7 +129,8 @@ def simulation_out(web, id_: str) -> dict:
         files.append("swim.npz")
     return {"id": id_, "style": row["style"], "status": status, "error": error,
             "time_s": state.get("t_s"), "position_m": state.get("position_m"),
-            "heading_deg": state.get("heading_deg"), "state": state,
+            "heading_deg": state.get("heading_deg"), "cycle_s": state.get("cycle_s"),
+            "state": state,
             "frames": sim.frames if sim is not None else None,
             "warning": sim.warning if sim is not None else None,
             "size": list(web.config.live.size),
@@ -217,6 +219,32 @@ def simulation_target(request: Request, id: str, body: Annotated[dict, Body(exam
     sim.send("target", float(target[0]), float(target[1]))
     return {"u": u, "v": v, "pool_target_m": [round(float(x), 3) for x in pool_xy[:2]],
             "target_m": [round(float(x), 3) for x in target]}
+
+
+@router.post("/simulations/{id}/cycle", summary="Change the cycle (s per stroke cycle): from "
+             "the start of the next cycle on; 422 outside the human range")
+def simulation_cycle(request: Request, id: str, body: Annotated[dict, Body(examples=[
+        {"cycle_s": 1.6}])]) -> dict:
+    from sim.swim import SwimSettings
+
+    web = _web(request)
+    sim = _live(web, id)
+    lo, hi = SwimSettings.load().cycle_range_s
+    try:
+        cycle = float(body["cycle_s"])
+    except (KeyError, TypeError, ValueError):
+        raise HTTPException(422, f"give cycle_s, the seconds per stroke cycle ({lo:g}-{hi:g})"
+                            ) from None
+    if not (math.isfinite(cycle) and lo <= cycle <= hi):
+        raise HTTPException(422, f"cycle_s {cycle:g}: outside the human range of {lo:g}-{hi:g} "
+                                 "s for a stroke cycle (cycle_range_s in "
+                                 "sample_configs/swim.yaml); choose a cycle within it")
+    if sim.status != "running":
+        raise HTTPException(409, f"simulation {id} is {sim.status}: its cycle cannot change")
+    sim.send("cycle", cycle)
+    out = simulation_out(web, id)
+    out["cycle_asked_s"] = cycle
+    return out
 
 
 def _sim_pool_ok(target) -> str | None:

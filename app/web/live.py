@@ -4,7 +4,8 @@ renderer per process), its frames streamed as JPEG, steered by a click on the wa
 The process (:func:`_live_main`) swims a :class:`sim.live.LiveSwim` at real time at most,
 renders every frame through the chosen camera scaled to the stream's size, and sends
 ``("frame", jpeg, state)`` to the server over a pipe; the server sends it ``("target", x, y)``
-(m, the simulation's pool frame) and ``("stop", keep_path)``. The swim is placed in the
+(m, the simulation's pool frame), ``("cycle", seconds)`` (the cycle from the next cycle's start
+on) and ``("stop", keep_path)``. The swim is placed in the
 rendered pool as ``strokelab render --at-camera`` places a swim: on the centre line of the
 render config's lane; the camera follows it along the deck in steps (:func:`station`). A click
 (u, v) in the stream's pixels becomes a target by the ray of the camera that made the latest
@@ -144,6 +145,11 @@ def _live_main(conn, params: LiveParams) -> None:
                 if msg[0] == "target":
                     try:
                         live.set_target((msg[1], msg[2]))
+                    except StrokelabError as e:
+                        conn.send(("warning", str(e)))
+                elif msg[0] == "cycle":
+                    try:
+                        live.set_cycle(msg[1])
                     except StrokelabError as e:
                         conn.send(("warning", str(e)))
                 elif msg[0] == "stop":

@@ -105,4 +105,7 @@ def live(request: Request):
 def simulation(request: Request, id: str):
     web = request.app.state.web
     s = api_live.simulation_out(web, id)
-    return _page(request, "simulation.html", s=s, size=web.config.live.size)
+    from sim.swim import SwimSettings
+
+    return _page(request, "simulation.html", s=s, size=web.config.live.size,
+                 cycle_range=SwimSettings.load().cycle_range_s)

@@ -24,6 +24,17 @@
     } catch (err) { msg.textContent = err.message; msg.hidden = false; }
   });
 
+  const cycleInput = document.getElementById("cycle-input");
+  const cycleAsked = document.getElementById("cycle-asked");
+  document.getElementById("cycle-form").addEventListener("submit", async (e) => {
+    e.preventDefault();
+    try {
+      const s = await sl.api("POST", `/api/simulations/${id}/cycle`, {cycle_s: parseFloat(cycleInput.value)});
+      cycleAsked.textContent = `${s.cycle_asked_s.toFixed(2)} s from the next cycle`;
+      msg.hidden = true;
+    } catch (err) { msg.textContent = err.message; msg.hidden = false; }
+  });
+
   async function stop(keep) {
     document.getElementById("stop").disabled = true;
     document.getElementById("discard").disabled = true;
@@ -46,6 +57,11 @@
       document.getElementById("speed").textContent = st.speed_mps.toFixed(2);
       document.getElementById("heading").textContent = st.heading_deg.toFixed(0);
       document.getElementById("phase").textContent = st.phase || "—";
+      if (st.cycle_s !== undefined) {
+        document.getElementById("cycle").textContent = st.cycle_s.toFixed(2);
+        if (!cycleInput.value) cycleInput.value = st.cycle_s.toFixed(2);
+        if (st.cycle_asked_s && Math.abs(st.cycle_asked_s - st.cycle_s) < 1e-6) cycleAsked.textContent = "";
+      }
     }
     if (s.error) { msg.textContent = s.error; msg.hidden = false; }
     else if (st.stop_detail && s.status !== "running") { msg.textContent = st.stop_detail; msg.hidden = false; }
@@ -66,6 +82,7 @@
     if (["stopped", "failed"].includes(s.status)) {
       document.getElementById("stop").disabled = true;
       document.getElementById("discard").disabled = true;
+      document.querySelector("#cycle-form button").disabled = true;
     }
     if (running) setTimeout(poll, 500);
   }
