@@ -21,3 +21,14 @@ live:
   max_seconds: 300
   # Live simulations at once (each is one process with its own renderer).
   max_running: 2
+
+calibration:
+  # Calibrating in the app (a board video for the intrinsics, then landmarks clicked on a frame
+  # of the footage for the pose): the largest RMS reprojection errors (px) accepted. A board
+  # calibration over max_board_rms_px fails (film the board again, sharp and filling more of the
+  # image); a pose over max_pose_rms_px is refused (check the landmarks clicked).
+  max_board_rms_px: 1.0
+  max_pose_rms_px: 4.0
+  # Frames of a board video looked at for the board before its calibration is queued: none
+  # with the board is answered 422 at once.
+  precheck_frames: 12

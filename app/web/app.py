@@ -139,7 +139,8 @@ def create_app(data: Path, *, token: str | None = None, config: WebConfig | None
                              ) from None
     store = Store(data / "strokelab.db")
     executor = LocalExecutor(config.workers or None, config.progress_interval_s)
-    queue = JobQueue(store, executor, data, config.progress_interval_s)
+    queue = JobQueue(store, executor, data, config.progress_interval_s,
+                     config.calibration.max_board_rms_px)
     web = Web(data, config, store, queue, executor, LiveManager(config.live.max_running), token)
     _register_builtins(web)
 
@@ -184,11 +185,12 @@ def create_app(data: Path, *, token: str | None = None, config: WebConfig | None
         return JSONResponse({"detail": f"internal error ({type(exc).__name__}); the server log "
                                        "has the details"}, status_code=500)
 
-    from app.web import api, api_editor, api_live, pages
+    from app.web import api, api_calibrate, api_editor, api_live, pages
 
     app.include_router(api.router)
     app.include_router(api_live.router)
     app.include_router(api_editor.router)
+    app.include_router(api_calibrate.router)
     app.include_router(pages.router)
     app.mount("/static", StaticFiles(directory=HERE / "static"), name="static")
     return app

@@ -28,15 +28,27 @@ class LiveSettings(Strict):
                                      "height (the sample cameras are scaled to it)")
 
 
+class CalibrationSettings(Strict):
+    """In-app calibration (``calibration:`` of web.yaml): the largest RMS reprojection errors
+    (px) accepted from the board (intrinsics) and from the clicked landmarks (pose), and how
+    many frames of a board video are looked at before its job is queued."""
+
+    max_board_rms_px: Annotated[float, Field(gt=0)] = 1.0
+    max_pose_rms_px: Annotated[float, Field(gt=0)] = 4.0
+    precheck_frames: Annotated[int, Field(ge=1, le=150)] = 12
+
+
 class WebConfig(Strict):
     """``max_upload_mb`` MB, ``retention_days`` days (0: keep), ``workers`` (0: one per core),
-    ``progress_interval_s`` s, ``live``: :class:`LiveSettings`."""
+    ``progress_interval_s`` s, ``live``: :class:`LiveSettings`, ``calibration``:
+    :class:`CalibrationSettings`."""
 
     max_upload_mb: Annotated[float, Field(gt=0)]
     retention_days: Annotated[float, Field(ge=0)]
     workers: Annotated[int, Field(ge=0, le=64)]
     progress_interval_s: Annotated[float, Field(gt=0, le=10)]
     live: LiveSettings
+    calibration: CalibrationSettings = CalibrationSettings()
 
     def check(self) -> None:
         try:

@@ -26,13 +26,16 @@ log = logging.getLogger(__name__)
 
 RESTART_REASON = ("the server stopped while this analysis was running; delete it and "
                   "upload the clip again")
+CALIBRATION_RESTART_REASON = ("the server stopped while the board was being calibrated; upload "
+                              "the board video again")
 
 
 class JobQueue:
     def __init__(self, store: Store, executor: Executor, data: Path,
-                 progress_interval_s: float = 0.5):
+                 progress_interval_s: float = 0.5, max_board_rms_px: float = 1.0):
         self.store, self.executor, self.data = store, executor, Path(data)
         self.interval = progress_interval_s
+        self.max_board_rms_px = max_board_rms_px  # px: a board calibration over it fails
         self._jobs: dict[str, Job] = {}
         self._lock = threading.Lock()
         self._last_write: dict[str, float] = {}
@@ -63,6 +66,12 @@ class JobQueue:
         for row in self.store.query("SELECT id FROM analyses WHERE status = ? ORDER BY created",
                                     ("queued",)):
             self.submit(row["id"])
+        self.store.execute("UPDATE calibrations SET status = ?, error = ?, finished = ? "
+                           "WHERE status = ?", ("failed", CALIBRATION_RESTART_REASON,
+                                                time.time(), "running"))
+        for row in self.store.query("SELECT id FROM calibrations WHERE status = ? "
+                                    "ORDER BY created", ("queued",)):
+            self.submit_calibration(row["id"])
 
     # --- analyses --------------------------------------------------------------------------
 
@@ -158,3 +167,47 @@ class JobQueue:
 
         self.executor.submit(worker.run_sim_report, str(trajectory), str(out),
                              on_progress=progress, on_done=done)
+
+    # --- in-app calibrations (intrinsics from a board video) -------------------------------
+
+    def submit_calibration(self, id_: str) -> None:
+        """Queue the intrinsics of calibration ``id_`` (its row is ``queued``, its board video
+        uploaded) on the executor; the camera goes to ``intrinsics_path``."""
+        row = self.store.get("calibrations", id_)
+        from common.paths import sample_configs_dir
+
+        board = sample_configs_dir() / "boards" / f"{row['board']}.yaml"
+
+        def started(job):
+            self.store.execute("UPDATE calibrations SET status = ?, stage = ? WHERE id = ? "
+                               "AND status = ?", ("running", "starting", id_, "queued"))
+
+        def progress(job, stage, done, total):
+            frac = worker.calibration_overall(stage, done, total)
+            old = self.store.one("SELECT progress FROM calibrations WHERE id = ?", (id_,))
+            if old is None or frac is None:
+                return
+            self.store.execute("UPDATE calibrations SET stage = ?, progress = ? WHERE id = ? "
+                               "AND status = ?", (stage, round(max(old["progress"], frac), 4),
+                                                  id_, "running"))
+
+        def done(job):
+            now = time.time()
+            if job.status == "done":
+                self.store.execute(
+                    "UPDATE calibrations SET status = ?, progress = 1, stage = ?, summary = ?, "
+                    "finished = ?, error = NULL WHERE id = ?",
+                    ("done", "done", json.dumps(job.result, allow_nan=False), now, id_))
+                Path(row["video_path"]).unlink(missing_ok=True)  # the intrinsics are kept
+                self.store.update("calibrations", id_, video_path=None)
+            else:
+                Path(row["intrinsics_path"]).unlink(missing_ok=True)
+                self.store.update("calibrations", id_, status=job.status, finished=now,
+                                  error=job.error or job.status)
+
+        self.executor.submit(
+            worker.run_intrinsics, row["video_path"], str(board), row["intrinsics_path"],
+            name=row["name"], medium=row["medium"], fisheye=bool(row["fisheye"]),
+            max_rms_px=self.max_board_rms_px, board_label=f"sample_configs/boards/"
+                                                          f"{row['board']}.yaml",
+            on_start=started, on_progress=progress, on_done=done)

@@ -1,5 +1,6 @@
 """The web app's database: one SQLite file in the data folder (stdlib :mod:`sqlite3`), holding
-athletes, pose models, cameras, analyses and simulations. Every query takes its values as
+athletes, pose models, cameras, analyses, simulations, the editor's styles and the in-app
+calibrations. Every query takes its values as
 parameters (never formatted into the SQL). The schema is versioned (``meta.schema_version``):
 a database of a newer version is refused, an older one is migrated by :data:`MIGRATIONS`.
 
@@ -25,7 +26,7 @@ from common.errors import StrokelabError
 
 log = logging.getLogger(__name__)
 
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 ID_RE = re.compile(r"^[0-9a-f]{32}$")
 STATUSES = ("queued", "running", "done", "failed", "cancelled")
 
@@ -62,6 +63,15 @@ MIGRATIONS: dict[int, str] = {
         id TEXT PRIMARY KEY, athlete_id TEXT REFERENCES athletes(id), name TEXT NOT NULL,
         base TEXT NOT NULL, path TEXT NOT NULL, created REAL NOT NULL);
     ALTER TABLE analyses ADD COLUMN style_path TEXT;
+    """,
+    3: """
+    CREATE TABLE calibrations (
+        id TEXT PRIMARY KEY, name TEXT NOT NULL, board TEXT NOT NULL, medium TEXT,
+        fisheye INTEGER NOT NULL DEFAULT 0, video_path TEXT, intrinsics_path TEXT,
+        frame_path TEXT, frame_width INTEGER, frame_height INTEGER,
+        status TEXT NOT NULL, stage TEXT, progress REAL NOT NULL DEFAULT 0, error TEXT,
+        summary TEXT, pose TEXT, camera_id TEXT REFERENCES cameras(id),
+        created REAL NOT NULL, finished REAL);
     """,
 }
 
@@ -177,4 +187,4 @@ class Store:
         return [r["id"] for r in rows]
 
 
-TABLES = ("athletes", "models", "cameras", "analyses", "simulations", "styles")
+TABLES = ("athletes", "models", "cameras", "analyses", "simulations", "styles", "calibrations")

@@ -59,3 +59,51 @@ def run_sim_report(trajectory: str, out: str, *, progress: Progress | None = Non
 
     rep = sim_report(Path(out), trajectory=Path(trajectory), progress=progress)
     return rep.summary(Path(out))
+
+
+# How much of an in-app intrinsics calibration each stage of
+# vision.calibration.calibrate_intrinsics takes (shares of the whole).
+CALIBRATION_WEIGHTS = {"detect": 0.85, "calibrate": 0.15}
+
+
+def calibration_overall(stage: str, done: float, total: float | None) -> float | None:
+    """The fraction 0-1 of an intrinsics calibration at ``stage``'s ``done`` of ``total``."""
+    if stage not in CALIBRATION_WEIGHTS:
+        return None
+    before = 0.0 if stage == "detect" else CALIBRATION_WEIGHTS["detect"]
+    frac = min(1.0, max(0.0, done / total)) if total else 0.0
+    return min(1.0, before + CALIBRATION_WEIGHTS[stage] * frac)
+
+
+def run_intrinsics(video: str, board: str, out: str, *, name: str, medium: str | None,
+                   fisheye: bool, max_rms_px: float, board_label: str,
+                   progress: Progress | None = None) -> dict:
+    """:func:`vision.calibration.calibrate_intrinsics` of a board video, as ``strokelab
+    calibrate intrinsics`` runs it; the camera (pose zero) written to ``out`` (a
+    calibration.toml, atomically). An RMS reprojection error over ``max_rms_px`` (px) is an
+    error saying what to film again. Returns the result's summary (``rms_px``, ``fx``...,
+    ``size``, ``coverage``, ``frames_examined``, ``frames_with_board``)."""
+    from common.errors import StrokelabError
+    from vision.calibration import calibrate_intrinsics, load_board
+    from vision.camera import save_cameras
+
+    b = load_board(Path(board))
+    try:
+        r = calibrate_intrinsics(Path(video), b, fisheye=fisheye, name=name, medium=medium,
+                                 progress=progress)
+    except StrokelabError as e:  # the server's paths out of the message
+        raise StrokelabError(str(e).replace(str(video), "the board video")
+                             .replace(str(board), board_label)) from None
+    s = r.summary()
+    if r.rms_px > max_rms_px:
+        raise StrokelabError(
+            f"the board's reprojection error is {r.rms_px:.2f} px (RMS over "
+            f"{s['views_used']} views), over the {max_rms_px:g} px a usable calibration has "
+            "(calibration.max_board_rms_px in web.yaml): film the board again, sharp (hold it "
+            "still, good light), tilted and in every part of the image, and check that the "
+            "board chosen is the one filmed")
+    save_cameras(Path(out), [r.camera], comment=f"strokelab web: intrinsics of {name} from "
+                                                f"a {b.describe().split(' (')[0]}")
+    s.update(size=[int(v) for v in r.camera.size], coverage=r.coverage,
+             frames_examined=r.frames_examined, frames_with_board=r.frames_with_board)
+    return json_safe(s)

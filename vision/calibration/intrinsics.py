@@ -16,6 +16,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from common.progress import Progress, report
 from vision.calibration.board import Board, Detection
 from vision.calibration.frames import iter_frames
 from vision.camera import Camera, Medium
@@ -179,17 +180,21 @@ def _majority_size(source: Path, examined: dict[tuple[int, int], list[str]],
 
 
 def calibrate_intrinsics(source: Path, board: Board, *, fisheye: bool = False,
-                         name: str | None = None, medium: Medium | None = None
-                         ) -> IntrinsicsResult:
+                         name: str | None = None, medium: Medium | None = None,
+                         progress: Progress | None = None) -> IntrinsicsResult:
     """Intrinsics of the camera that filmed ``source`` (a video file or a folder of images).
 
-    ``name`` defaults to the source's stem; ``medium`` to the Camera's default."""
+    ``name`` defaults to the source's stem; ``medium`` to the Camera's default. ``progress``
+    (:mod:`common.progress`) hears stage ``"detect"`` in frames examined (of at most the
+    board's ``candidate_frames``), then ``"calibrate"`` (0 of 1, 1 of 1)."""
     source = Path(source)
     s = board.config.calibration
     skipped: dict[str, str] = {}
     by_size: dict[tuple[int, int], list[str]] = {}  # image size -> labels examined
     found_by_size: dict[tuple[int, int], list[tuple[str, Detection]]] = {}
-    for label, image in iter_frames(source, s.candidate_frames, skipped):
+    report(progress, "detect", 0, s.candidate_frames)
+    for i, (label, image) in enumerate(iter_frames(source, s.candidate_frames, skipped)):
+        report(progress, "detect", i, s.candidate_frames)
         h, w = image.shape[:2]
         by_size.setdefault((w, h), []).append(label)
         d = board.detect(image)
@@ -204,6 +209,8 @@ def calibrate_intrinsics(source: Path, board: Board, *, fisheye: bool = False,
     if not found:
         raise VisionError(board.not_found_message(f"{source} ({examined} frames examined)"))
     log.info("board found in %d of %d frames", len(found), examined)
+    report(progress, "detect", s.candidate_frames, s.candidate_frames)
+    report(progress, "calibrate", 0, 1)
     keep = select_views(found, size, s.max_views)
     labels = [labels[i] for i in keep]
     views = [found[i] for i in keep]
@@ -216,6 +223,7 @@ def calibrate_intrinsics(source: Path, board: Board, *, fisheye: bool = False,
                "the board in the corners of the image too")
         log.warning(msg)
         notes.append(msg)
+    report(progress, "calibrate", 1, 1)
     kwargs = {} if medium is None else {"medium": medium}
     cam = Camera(name=name or source.stem, size=size, K=K, dist=dist, fisheye=fisheye,
                  **kwargs)

@@ -140,3 +140,89 @@ def wait_status(get, id_: str, statuses, timeout_s: float = 240.0) -> dict:
         time.sleep(0.5)
     raise AssertionError(f"analysis {id_} still {a['status']} ({a['stage']}) after "
                          f"{timeout_s:g} s")
+
+
+# --- calibrating in the app ---------------------------------------------------------------
+
+BOARD = "checkerboard_10x7"
+POOL = "long_course_50m"
+# The landmarks the tests click (all seen by the poolside camera, spread over its image: two
+# lane-rope ends at the surface, lane-line ends and T-marks on the bottom, a wall target).
+CLICKED = ("rope3_start", "rope4_start", "lane1_line_start", "lane2_t_start_left",
+           "lane3_line_start", "lane3_t_start_right", "lane4_line_start", "lane4_target_start")
+
+
+def poolside_camera():
+    """The truth of the calibration tests: the sample deck camera (sample_configs/cameras/
+    deck.toml) at the clip's 640x360 px, walked 20 m along the deck to film the start end,
+    where the pool's landmarks are (the deck camera's own view of mid-pool has none)."""
+    import dataclasses
+
+    from app.web.live import moved
+    from vision.camera import load_camera
+    from vision.render.optics import scaled_camera
+
+    cam = scaled_camera(load_camera(DECK), CLIP_SIZE)
+    return dataclasses.replace(moved(cam, -20.0), name="poolside")
+
+
+def make_board_video(folder: Path, camera, views: int = 14, seed: int = 3) -> Path:
+    """A video of the board :data:`BOARD` through ``camera`` (its intrinsics): ``views`` views
+    at known varied poses rendered by the project's own board renderer
+    (:func:`vision.render.board.render_board_views`, as ``strokelab render board`` does), each
+    held for 2 frames of a 4 fps H.264 MP4."""
+    import cv2
+
+    from vision.calibration import load_board
+    from vision.render.board import render_board_views
+    from vision.video import write_video
+
+    board = load_board(sample_configs_dir() / "boards" / f"{BOARD}.yaml")
+    shown = render_board_views(board, camera, views, folder / "board_views", seed=seed)
+    frames = [img for v in shown for img in [cv2.imread(str(v.path))] * 2]
+    return write_video(folder / "board.mp4", frames, fps=4.0, crf=12)
+
+
+def make_pool_frame(folder: Path, camera, swim: Path, t_s: float = 2.0) -> Path:
+    """A PNG of the pool through ``camera``: the swim ``swim`` (a Trajectory file) rendered
+    at ``t_s`` in the render config's pool (:mod:`vision.render`), the footage to click on."""
+    import cv2
+
+    from app.pipeline.render import motion_from_trajectory
+    from vision.pool import load_pool
+    from vision.render import Renderer, load_render_config
+
+    cfg = load_render_config()
+    pool = load_pool(cfg.pool)
+    motion = motion_from_trajectory(swim, pool, cfg, None)
+    with Renderer(camera, motion, pool, cfg) as r:
+        image = r.render(float(motion.t[0]) + t_s).image
+    path = folder / "poolside.png"
+    cv2.imwrite(str(path), image)
+    return path
+
+
+def landmark_clicks(camera, names=CLICKED, noise_px: float = 0.4, seed: int = 5) -> dict:
+    """{landmark: (u, v) px}: the pool's landmarks projected through ``camera`` (refracted
+    for the underwater ones, as it sees them) plus Gaussian noise of ``noise_px`` px a
+    coordinate: a coach's clicks."""
+    import numpy as np
+
+    from vision.pool import load_pool
+
+    pool = load_pool(POOL)
+    px = camera.project(np.array([pool.landmarks[n] for n in names], float))
+    px = px + np.random.default_rng(seed).normal(0.0, noise_px, px.shape)
+    w, h = camera.size
+    assert np.isfinite(px).all() and (px[:, 0] > 5).all() and (px[:, 0] < w - 5).all() \
+        and (px[:, 1] > 5).all() and (px[:, 1] < h - 5).all(), px
+    return {n: (float(u), float(v)) for n, (u, v) in zip(names, px, strict=True)}
+
+
+@pytest.fixture(scope="session")
+def calibration_inputs(tmp_path_factory, clip):
+    """(board video, pool frame PNG, the truth camera) for the calibration tests."""
+    folder = tmp_path_factory.mktemp("calibration")
+    cam = poolside_camera()
+    return (make_board_video(folder, cam), make_pool_frame(folder, cam, clip[0].parent
+                                                           / "swim.npz"), cam)
