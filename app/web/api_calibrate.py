@@ -269,7 +269,7 @@ def calibration_pose(request: Request, id: str, body: Annotated[dict, Body(examp
             "errors_px": {n: round(float(e), 3) for n, e in r.errors_px.items()},
             "reprojected": {n: [round(float(u), 2), round(float(v), 2)]
                             for n, (u, v) in zip(names, proj, strict=True)},
-            "clicked": {c.name: list(c.pixel) for c in clicks}}
+            "clicks": [{"landmark": c.name, "pixel": list(c.pixel)} for c in clicks]}
     web.store.update("calibrations", id, pose=json.dumps(pose, allow_nan=False),
                      camera_id=cam_id)
     return calibration_out(web, web.store.get("calibrations", id))

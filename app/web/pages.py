@@ -9,7 +9,7 @@ from fastapi import APIRouter, HTTPException, Request
 from fastapi.responses import HTMLResponse
 from fastapi.templating import Jinja2Templates
 
-from app.web import api, api_editor, api_live
+from app.web import api, api_calibrate, api_editor, api_live
 from app.web.store import valid_id
 
 router = APIRouter(include_in_schema=False)
@@ -60,6 +60,27 @@ def editor(request: Request, style: str = "front_crawl"):
 def model_library(request: Request):
     return _page(request, "models.html", models=api.models(request),
                  cameras=api.cameras(request))
+
+
+@router.get("/calibrate", response_class=HTMLResponse)
+def calibrate_camera(request: Request):
+    return _calibrate_page(request, None)
+
+
+@router.get("/calibrations/{id}", response_class=HTMLResponse)
+def calibration(request: Request, id: str):
+    web = request.app.state.web
+    row = web.store.get("calibrations", id) if valid_id(id) else None
+    if row is None:
+        raise HTTPException(404, f"no calibration {id}")
+    return _calibrate_page(request, api_calibrate.calibration_out(web, row))
+
+
+def _calibrate_page(request: Request, cal: dict | None) -> HTMLResponse:
+    recent = [c for c in api_calibrate.list_calibrations(request)[:10]
+              if cal is None or c["id"] != cal["id"]]
+    return _page(request, "calibrate.html", cal=cal, boards=api_calibrate.boards(),
+                 pools=api_calibrate.pools(), recent=recent)
 
 
 @router.get("/analyses/{id}", response_class=HTMLResponse)

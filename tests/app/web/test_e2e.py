@@ -2,7 +2,8 @@
 ``python -m app serve`` process: a coach uploads a short synthetic clip, watches the
 progress reach done, sees the faults and the side-by-side playing, and seeks the video to move
 the plot's cursor; then swims the reference live through the deck camera and steers it with a
-click on the water. The pages' screenshots at tablet and laptop sizes go to docs/web/."""
+click on the water; calibrates a camera in the app (a board video, then pool landmarks clicked on
+a frame of the footage); changes the live swim's cycle. The pages' screenshots at tablet and laptop sizes go to docs/web/."""
 
 from __future__ import annotations
 
@@ -11,7 +12,9 @@ import time
 import httpx
 import pytest
 
-from tests.app.web.conftest import REPO, Server
+import numpy as np
+
+from tests.app.web.conftest import BOARD, REPO, Server, landmark_clicks
 from tests.app.web.test_flows import click_for
 
 SHOTS = REPO / "docs" / "web"
@@ -210,4 +213,66 @@ def test_a_coach_drags_a_limb_saves_the_style_and_swims_it(browser, srv):
     tablet.click("#poses button:nth-child(3)")
     tablet.wait_for_timeout(1000)
     tablet.screenshot(path=str(SHOTS / "editor-tablet.png"))
+    tablet.close()
+
+
+@pytest.mark.slow
+def test_a_coach_calibrates_a_camera_by_clicking_pool_landmarks(browser, srv,
+                                                                calibration_inputs):
+    board_video, frame, truth = calibration_inputs
+    page = browser.new_page(viewport={"width": 1440, "height": 900})
+    errors = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.goto(srv.url + "/calibrate")
+    page.select_option("select[name=board]", BOARD)
+    page.set_input_files("input[name=video]", str(board_video))
+    page.fill("input[name=name]", "Poolside")
+    page.click("#board-start")
+    page.wait_for_url("**/calibrations/*", timeout=60_000)
+    cid = page.url.rstrip("/").split("/")[-1]
+    page.wait_for_function("document.getElementById('cal-status').textContent === 'done'",
+                           timeout=120_000)
+    page.set_input_files("input[name=footage]", str(frame))
+    page.click("#footage-start")
+    page.wait_for_function("!document.getElementById('calib').hidden && "
+                           "document.getElementById('frame').naturalWidth === 640",
+                           timeout=30_000)
+    page.wait_for_function("document.querySelectorAll('#landmark option').length > 100")
+    w, h = truth.size
+
+    def click(u: float, v: float) -> None:
+        box = page.locator("#frame").bounding_box()
+        page.mouse.click(box["x"] + u * box["width"] / w, box["y"] + v * box["height"] / h)
+
+    clicks = landmark_clicks(truth)
+    for name, (u, v) in clicks.items():
+        page.select_option("#landmark", name)
+        click(u, v)
+    rows = page.locator("#click-list tbody tr")
+    assert rows.count() == len(clicks)
+    assert page.locator("#clicks circle").count() == len(clicks)  # the clicks are drawn
+    page.select_option("#landmark", "corner_start_left")  # a wrong click, undone
+    click(320, 200)
+    assert rows.count() == len(clicks) + 1
+    page.click("#undo")
+    assert rows.count() == len(clicks)
+    page.click("#solve")
+    page.wait_for_selector("#pose-result b", timeout=30_000)
+    assert page.locator("#pose-error").is_hidden(), page.locator("#pose-error").inner_text()
+    assert page.locator("#clicks path.reproj").count() == len(clicks)
+    page.screenshot(path=str(SHOTS / "calibrate-laptop.png"), full_page=True)
+    cal = httpx.get(f"{srv.url}/api/calibrations/{cid}", timeout=10).json()
+    pos = np.array(cal["pose"]["camera_position_m"])
+    assert np.linalg.norm(pos - truth.position_m) < 0.2, (pos, truth.position_m)
+    assert cal["camera"]["name"] == "Poolside"
+    cams = httpx.get(f"{srv.url}/api/cameras", timeout=10).json()
+    assert cal["camera"]["id"] in [c["id"] for c in cams]
+    assert not errors, errors
+    page.close()
+    tablet = browser.new_page(viewport={"width": 1024, "height": 768})
+    tablet.goto(f"{srv.url}/calibrations/{cid}")  # the clicks of the pose are shown again
+    tablet.wait_for_function("document.querySelectorAll('#clicks circle').length === "
+                             f"{len(clicks)}", timeout=30_000)
+    tablet.wait_for_timeout(500)
+    tablet.screenshot(path=str(SHOTS / "calibrate-tablet.png"), full_page=True)
     tablet.close()
