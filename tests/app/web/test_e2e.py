@@ -1,18 +1,18 @@
 """End to end in a real browser (Playwright driving Debian's chromium) against a real
 ``python -m app serve`` process: a coach uploads a short synthetic clip, watches the
 progress reach done, sees the faults and the side-by-side playing, and seeks the video to move
-the plot's cursor; then swims the reference live through the deck camera and steers it with a
-click on the water; calibrates a camera in the app (a board video, then pool landmarks clicked on
-a frame of the footage); changes the live swim's cycle. The pages' screenshots at tablet and laptop sizes go to docs/web/."""
+the plot's cursor; then swims the reference live through the deck camera, steers it with a
+click on the water and changes its cycle; calibrates a camera in the app (a board video, then
+pool landmarks clicked on a frame of the footage). The pages' screenshots at tablet and laptop
+sizes go to docs/web/."""
 
 from __future__ import annotations
 
 import time
 
 import httpx
-import pytest
-
 import numpy as np
+import pytest
 
 from tests.app.web.conftest import BOARD, REPO, Server, landmark_clicks
 from tests.app.web.test_flows import click_for
@@ -142,6 +142,12 @@ def test_a_coach_steers_the_live_swimmer_with_a_click(browser, srv):
         turned = max(turned, now["heading_deg"] - h0)
         time.sleep(0.3)
     assert turned >= 5.0, f"the heading turned {turned:.1f} deg toward the click"
+    # a new cycle, from the next cycle's start
+    page.fill("#cycle-input", "1.6")
+    page.click("#cycle-form button[type=submit]")
+    page.wait_for_function("document.getElementById('cycle').textContent === '1.60'",
+                           timeout=30_000)
+    assert state()["cycle_s"] == 1.6
     for size, (w, h) in SIZES.items():
         p = page if size == "laptop" else browser.new_page(viewport={"width": w, "height": h})
         if p is not page:
