@@ -125,8 +125,15 @@
   // --- landmarks -------------------------------------------------------------------------
   function fillLandmarks() {
     const p = pools[poolSel.value];
-    markSel.innerHTML = p.landmarks.map((m) =>
-      `<option value="${m.name}">${m.name.replace(/_/g, " ")} (${m.pool_m.map((x) => x.toFixed(2)).join(", ")} m)</option>`).join("");
+    const groups = new Map();  // "lane3_t_start_left" -> "lane3": one group a lane, rope, wall
+    p.landmarks.forEach((m) => {
+      const g = m.name.split("_")[0];
+      if (!groups.has(g)) groups.set(g, []);
+      groups.get(g).push(`<option value="${m.name}">${m.name.replace(/_/g, " ")} ` +
+        `(${m.pool_m.map((x) => x.toFixed(2)).join(", ")} m)</option>`);
+    });
+    markSel.innerHTML = Array.from(groups, ([g, opts]) =>
+      `<optgroup label="${g}">${opts.join("")}</optgroup>`).join("");
     clicks = [];
     pose = null;
     update();

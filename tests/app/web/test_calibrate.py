@@ -161,3 +161,24 @@ def test_a_video_without_the_board_is_422_at_once(make_client, clip, calibration
     assert r.status_code == 422 and "choose one of" in r.json()["detail"]
     assert c.get("/api/calibrations").json() == []
     assert not any((c.app.state.web.data / "calibrations").glob("*/*"))
+
+
+@pytest.mark.slow
+def test_a_board_calibration_over_the_error_limit_fails_saying_what_to_film(
+        make_client, calibration_inputs):
+    from app.web.config import WebConfig
+
+    cfg = WebConfig.load()
+    cfg = cfg.model_copy(update={"calibration": cfg.calibration.model_copy(
+        update={"max_board_rms_px": 0.001})})
+    c = make_client(config=cfg)
+    r = _upload_board(c, calibration_inputs[0])
+    assert r.status_code == 201, r.text
+    cal = _wait_done(c, r.json()["id"])
+    assert cal["status"] == "failed" and cal["intrinsics"] is None
+    assert "the board's reprojection error is 0.0" in cal["error"]
+    assert "over the 0.001 px" in cal["error"] and "film the board again" in cal["error"]
+    r = c.post(f"/api/calibrations/{cal['id']}/pose", json={"pool": POOL, "points": []})
+    assert r.status_code == 409 and "the pose needs them done first" in r.json()["detail"]
+    assert c.delete(f"/api/calibrations/{cal['id']}").json()["deleted"]
+    assert not (c.app.state.web.data / "calibrations" / cal["id"]).exists()
