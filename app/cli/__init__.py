@@ -51,6 +51,7 @@ def _register() -> None:
     from app.cli.kinematics import kinematics
     from app.cli.render import render
     from app.cli.report import report
+    from app.cli.serve import serve
     from app.cli.swim import float_, model, simulate
     from app.cli.track import track
 
@@ -64,6 +65,7 @@ def _register() -> None:
     app.command()(report)
     app.command()(demo)
     app.command()(kinematics)
+    app.command()(serve)
 
 
 _register()
