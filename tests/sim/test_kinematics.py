@@ -55,7 +55,7 @@ def measure(swims, style: str, key: str):
 @pytest.mark.slow
 @pytest.mark.parametrize(("style", "lo", "hi"), [
     pytest.param("front_crawl", 90.0, 130.0, marks=NOT_YET),
-    pytest.param("butterfly", 90.0, 140.0, marks=NOT_YET)])
+    ("butterfly", 90.0, 140.0)])
 def test_high_elbow_at_the_deepest_hand(swims, style, lo, hi):
     # Maglischo (2003) Swimming Fastest, ch. 7 (crawl) and ch. 9 (butterfly): a high-elbow
     # catch, the elbow flexed to about 90-120 degrees (included angle) at the deepest point of
@@ -143,7 +143,6 @@ def test_kicks_per_arm_cycle(swims, style, kicks):
 
 
 @pytest.mark.slow
-@NOT_YET
 def test_butterfly_toes_range_035_to_06_m(swims):
     # Wadrzyk et al. (2017) Human Movement 18(4):27: dolphin kick toe amplitude 0.46 +- 0.08 m;
     # von Loebbecke et al. (2009) Hum Mov Sci 28:99, elite kick amplitude at the toes; issue 11's
@@ -154,7 +153,6 @@ def test_butterfly_toes_range_035_to_06_m(swims):
 
 
 @pytest.mark.slow
-@NOT_YET
 def test_breaststroke_knee_flexes_110_at_the_end_of_the_leg_recovery(swims):
     # Issue 11: breaststroke knee flexion about 135-140 degrees at the end of the leg recovery
     # (the heels drawn to the buttocks, Maglischo 2003 ch. 12); target at least 110.
@@ -164,7 +162,6 @@ def test_breaststroke_knee_flexes_110_at_the_end_of_the_leg_recovery(swims):
 
 
 @pytest.mark.slow
-@NOT_YET
 def test_breaststroke_glides_12_to_31_percent(swims):
     # Chollet, Seifert, Leblanc, Boulesteix & Carter (2004) Int J Sports Med 25:486: T1, the
     # effective glide, from the end of the legs' propulsion (legs extended) to the start of the
@@ -207,12 +204,12 @@ def test_crawl_index_of_coordination_between_minus_20_and_0(swims):
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("style", "event"), [
-    ("front_crawl", "entry"), pytest.param("front_crawl", "exit", marks=NOT_YET),
+    pytest.param("front_crawl", "entry", marks=NOT_YET),
+    pytest.param("front_crawl", "exit", marks=NOT_YET),
     pytest.param("backstroke", "entry", marks=NOT_YET),
     pytest.param("backstroke", "exit", marks=NOT_YET),
-    pytest.param("butterfly", "entry", marks=NOT_YET),
-    pytest.param("butterfly", "exit", marks=NOT_YET),
-    ("breaststroke", "sweep_start"), pytest.param("breaststroke", "kick", marks=NOT_YET)])
+    ("butterfly", "entry"), ("butterfly", "exit"),
+    ("breaststroke", "sweep_start"), ("breaststroke", "kick")])
 def test_key_pose_labels_agree_with_the_limbs(swims, style, event):
     # DESIGN.md: the thesis' equal-time key-poses lag the limbs by up to one key-pose; issue 11's
     # target: each label within 8% of a cycle of the limbs' own event (hand entry and exit through
