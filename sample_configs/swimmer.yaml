@@ -161,9 +161,9 @@ joints:
   # human set): PD on its orientation moves the arm the short way between key-poses, where three
   # hinges interpolate their Euler angles and swing the arm through the gimbal pole (abduction 90);
   # flexion, abduction and rotation are then the Euler angles of its orientation, in this order
-  # (sim/ball.py). Not yet the default: the shipped styles were tuned on the hinge chain and their
-  # recoveries use its Euler paths (with the ball the butterfly swims 0.86 m/s and the
-  # breaststroke 0.36, against 0.92 and 0.74; docs/swimming.md, issue 11).
+  # (sim/ball.py). A style posed for the ball says so itself (`ball_joints: [shoulder]`: the
+  # shipped butterfly and breaststroke); the front crawl and backstroke were posed on the hinge
+  # chain, whose Euler paths their recoveries use, and swim with this setting (docs/swimming.md).
   shoulder:
     torque_limit_nm: 150
     armature_kg_m2: 0.01

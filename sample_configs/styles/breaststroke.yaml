@@ -1,5 +1,5 @@
 # Breaststroke (issue 11; prone, symmetric: unsided joint names set both sides), posed for the
-# ball-joint shoulder (swimmer.yaml joints.shoulder.ball: true: each key-pose's shoulder_flexion /
+# ball-joint shoulder (ball_joints below, whatever swimmer.yaml says: each key-pose's shoulder_flexion /
 # _abduction / _rotation are the Euler angles of the upper arm's orientation, sim/ball.py, and the
 # PD turns the arm the short way between them). Seven key-poses with their own shares of the
 # cycle: the arms' sweeps are quick, the glide long.

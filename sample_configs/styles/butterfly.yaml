@@ -1,5 +1,5 @@
 # Butterfly (issue 11): both arms together (alternate: false, unsided joint names), posed for the
-# ball-joint shoulder (swimmer.yaml joints.shoulder.ball: true): each key-pose's shoulder_flexion /
+# ball-joint shoulder (ball_joints below, whatever swimmer.yaml says): each key-pose's shoulder_flexion /
 # _abduction / _rotation are the Euler angles of the upper arm's orientation (sim/ball.py) and the
 # PD turns the arm the short way between them, so the recovery no longer unwinds at the gimbal pole.
 # Two dolphin kicks per arm cycle on the legs' own clock (legs: per_cycle 2).
