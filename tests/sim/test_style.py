@@ -177,5 +177,5 @@ def test_a_style_posed_for_a_ball_shoulder_gets_one(tmp_path, swimmer_cfg):
                                           r"flexion, abduction"):
         body_for_style(swimmer_cfg, path, "thesis")
     path.write_text(path.read_text().replace("[shoulder]", "[elbow_x]"))
-    with pytest.raises(ConfigError, match="ball_joints.0: unknown joint 'elbow_x'"):
+    with pytest.raises(ConfigError, match=r"ball_joints\.0: unknown joint 'elbow_x'"):
         body_for_style(swimmer_cfg, path)
