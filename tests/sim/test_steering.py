@@ -13,7 +13,7 @@ from common import configio
 from sim import SwimConfig, simulate
 from sim.body import build_body
 from sim.config import SwimmerConfig
-from sim.style import style_path
+from sim.style import LEG_JOINTS, style_path
 
 STYLES = ("front_crawl", "backstroke", "butterfly", "breaststroke")
 
@@ -74,7 +74,9 @@ def edited_style(tmp_path, style: str, joint: str, delta: float, poses) -> str:
     data, _ = configio.read_yaml(style_path(style))
     name = ("l_" if data["alternate"] else "") + joint
     lo, hi = _RANGE.get(joint) or _RANGE["l_" + joint]
-    for pose in data["key_poses"]:
+    # a style whose legs have their own clock (legs:) takes leg targets there only
+    legs = data.get("legs") and joint.split("_", 1)[0] in LEG_JOINTS
+    for pose in (data["legs"] if legs else data)["key_poses"]:
         if poses is None or pose["phase"] in poses:
             pose["targets"][name] = min(hi, max(lo, pose["targets"].get(name, 0.0) + delta))
     path = tmp_path / f"{style}_{joint}.yaml"
