@@ -29,6 +29,7 @@ bench: $(STAMP)
 	$(PY) bench/render.py
 	$(PY) bench/report_video.py
 	cd bench && ../$(PY) analyze.py
+	$(PY) bench/sweep.py
 	$(PY) bench/web.py
 
 clean:

@@ -1,7 +1,7 @@
 """Run jobs in worker processes: a local pool of at most N processes, one process per job.
 
-The web app's analyses run here, and the experiments' sweeps will (issue 13 adds a Ray backend
-behind the same :class:`Executor` interface). It knows nothing of the web::
+The web app's analyses run here, and the experiments' sweeps (:mod:`app.experiments`), on this
+local pool or on Ray (:class:`RayExecutor`, the same interface). It knows nothing of the web::
 
     ex = LocalExecutor(workers=2)
     job = ex.submit(fn, *args, on_progress=cb, on_start=..., on_done=..., **kwargs)
@@ -278,3 +278,169 @@ class LocalExecutor(Executor):
             for job in running:
                 job._cancel = True
                 self._terminate(job)
+
+
+# --- Ray ---------------------------------------------------------------------------------------
+
+RAY_CONNECT_TIMEOUT_S = 5.0  # an --address that does not answer a TCP connect in this long fails
+
+
+def _ray_call(fn: Callable, args: tuple, kwargs: dict) -> tuple[str, Any]:
+    """One job on a Ray worker: ``fn`` run as the local pool's child runs it (no progress:
+    Ray tasks report only when they end), its outcome as ``(status, value)``."""
+    from common.errors import StrokelabError
+
+    try:
+        return "done", fn(*args, progress=None, **kwargs)
+    except StrokelabError as e:
+        return "failed", str(e)
+    except Exception as e:  # a bug: the message, and the traceback in the worker's log
+        log.error("job %s failed:\n%s", getattr(fn, "__name__", fn), traceback.format_exc())
+        return "failed", f"{type(e).__name__}: {e}"
+
+
+def check_ray_address(address: str, timeout_s: float = RAY_CONNECT_TIMEOUT_S) -> None:
+    """Fail at once, saying so, when nothing answers at ``address`` (``host:port`` of a Ray
+    head's GCS, or ``ray://host:port`` of its client server): ``ray.init`` itself retries for
+    minutes before it gives up."""
+    import socket
+
+    from common.errors import StrokelabError
+
+    if address == "auto":
+        return
+    hostport = address.removeprefix("ray://")
+    host, sep, port = hostport.rpartition(":")
+    if not sep or not host or not port.isdigit():
+        raise StrokelabError(f"--address {address!r}: give the Ray head as HOST:PORT (its GCS, "
+                             "port 6379 by default) or ray://HOST:PORT (its client server, "
+                             "10001), or auto for the cluster started on this machine")
+    try:
+        with socket.create_connection((host, int(port)), timeout=timeout_s):
+            pass
+    except OSError as e:
+        raise StrokelabError(
+            f"--address {address}: no Ray cluster answers there ({e.strerror or e}); start one "
+            f"with `ray start --head --port {port}` on that machine, or leave --address out "
+            "to run on a local Ray that strokelab starts and stops") from None
+
+
+class RayExecutor(Executor):
+    """Jobs as Ray tasks, one CPU each: on a running cluster (``address``: ``HOST:PORT``,
+    ``ray://HOST:PORT`` or ``auto``) or on a local Ray this executor starts with ``workers``
+    CPUs and stops at :meth:`shutdown` (``address=None``).
+
+    The same contract as :class:`LocalExecutor`, with two differences: a job is ``running``
+    from its submission (Ray does not say when a task starts), and it reports no progress, only
+    its end. ``fn``, its arguments and its result travel by pickle, so the cluster's nodes need
+    strokelab installed (the same version; docs/scaling.md)."""
+
+    def __init__(self, workers: int | None = None, address: str | None = None,
+                 poll_s: float = 0.2):
+        import ray
+
+        from common.errors import StrokelabError
+
+        self.workers = workers or os.cpu_count() or 1
+        self._own = False
+        if not ray.is_initialized():
+            if address is not None:
+                check_ray_address(address)
+            try:
+                if address is None:
+                    ray.init(num_cpus=self.workers, include_dashboard=False,
+                             log_to_driver=False, configure_logging=False)
+                    self._own = True
+                else:
+                    ray.init(address=address, log_to_driver=False, configure_logging=False)
+            except (ConnectionError, RuntimeError, ValueError) as e:
+                raise StrokelabError(f"Ray did not start{f' at {address}' if address else ''}: "
+                                     f"{e}") from None
+        self._ray = ray
+        self._remote = ray.remote(num_cpus=1, max_retries=0)(_ray_call)
+        self._jobs: dict[Any, Job] = {}  # ObjectRef -> its job
+        self._lock = threading.Lock()
+        self._closed = False
+        self._stop = threading.Event()
+        self._poll_s = poll_s
+        self._monitor = threading.Thread(target=self._watch, daemon=True, name="ray-jobs")
+        self._monitor.start()
+
+    def submit(self, fn: Callable, /, *args, on_progress=None, on_start=None, on_done=None,
+               **kwargs) -> Job:
+        job = Job(fn, args, kwargs, on_progress, on_start, on_done, _executor=self)
+        with self._lock:
+            if self._closed:
+                raise RuntimeError("the executor is shut down")
+            ref = self._remote.remote(fn, args, kwargs)
+            job._process = ref
+            job.status = "running"
+            self._jobs[ref] = job
+        LocalExecutor._call(on_start, job)
+        return job
+
+    @property
+    def busy(self) -> int:
+        with self._lock:
+            return len(self._jobs)
+
+    def _watch(self) -> None:
+        ray = self._ray
+        while not self._stop.is_set():
+            with self._lock:
+                refs = list(self._jobs)
+            if not refs:
+                self._stop.wait(self._poll_s)
+                continue
+            ready, _ = ray.wait(refs, num_returns=len(refs), timeout=self._poll_s)
+            for ref in ready:
+                try:
+                    status, value = ray.get(ref)
+                except ray.exceptions.TaskCancelledError:
+                    status, value = "cancelled", None
+                except ray.exceptions.RayError as e:  # the worker died, the node was lost
+                    status, value = "failed", f"the Ray task ended without a result: {e}"
+                self._finish(ref, status, value)
+
+    def _finish(self, ref, status: str, value: Any) -> None:
+        with self._lock:
+            job = self._jobs.pop(ref, None)
+        if job is None or job.finished:
+            return
+        if job._cancel:
+            status, value = "cancelled", None
+        job.status = status
+        if status == "done":
+            job.result = value
+        elif status == "failed":
+            job.error = value
+        LocalExecutor._call(job.on_done, job)
+        job._finished.set()
+
+    def _cancel(self, job: Job) -> bool:
+        with self._lock:
+            if job.finished:
+                return False
+            job._cancel = True
+        try:
+            self._ray.cancel(job._process, force=True)
+        except Exception:  # finished meanwhile: its outcome is taken as cancelled
+            log.debug("ray.cancel failed", exc_info=True)
+        self._finish(job._process, "cancelled", None)
+        return True
+
+    def shutdown(self, cancel: bool = True) -> None:
+        """No new jobs; with ``cancel`` the unfinished ones are cancelled; without, they are
+        waited for. A local Ray this executor started is stopped."""
+        with self._lock:
+            self._closed = True
+            jobs = list(self._jobs.values())
+        for job in jobs:
+            if cancel:
+                job.cancel()
+            else:
+                job.wait()
+        self._stop.set()
+        self._monitor.join(5.0)
+        if self._own and self._ray.is_initialized():
+            self._ray.shutdown()

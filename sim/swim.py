@@ -233,9 +233,15 @@ class SwimSetup:
                           tuple(self.start), turn_rates=self.rates)
 
 
-def setup_swim(config: SwimConfig) -> SwimSetup:
-    """Load and check what ``config`` asks for and place the swimmer (see :class:`SwimSetup`);
-    measures the style's turn rates once per process (cached)."""
+def check_swim(config: SwimConfig) -> None:
+    """Every check :func:`simulate` makes before its first step (the configs, the style and its
+    cycle, the breathing pattern, the target in the pool), without building the world: a
+    :class:`~sim.errors.ConfigError` saying what is wrong, at once (a sweep checks all its
+    runs before it starts one)."""
+    _load_checked(config)
+
+
+def _load_checked(config: SwimConfig):
     swimmer_cfg = SwimmerConfig.load(config.swimmer)
     if config.height_m is not None:
         swimmer_cfg = swimmer_cfg.scaled(config.height_m)
@@ -264,6 +270,14 @@ def setup_swim(config: SwimConfig) -> SwimSetup:
     lungs = body.lungs or (body.root.name, body.root.density_kg_m3, body.root.density_kg_m3)
     breathing = load_breathing(config.breathing or style.breathing, style.n_poses,
                                style.pose_duration_s, lungs[1], lungs[2])
+    return swimmer_cfg, water_cfg, settings, body, style, start, target_rel, breathing
+
+
+def setup_swim(config: SwimConfig) -> SwimSetup:
+    """Load and check what ``config`` asks for and place the swimmer (see :class:`SwimSetup`);
+    measures the style's turn rates once per process (cached)."""
+    (swimmer_cfg, water_cfg, settings, body, style, start, target_rel,
+     breathing) = _load_checked(config)
     feedback = settings.feedback()
     quat = _start_quat(style.orientation)
     flip_deg = getattr(settings.flip_deg, style.orientation)

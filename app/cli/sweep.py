@@ -1,0 +1,82 @@
+"""``strokelab sweep``: the thesis' parameter sweeps (:mod:`app.experiments.sweep`)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from app.cli.options import FluidOpt, JsonOpt
+from app.cli.output import with_progress
+from common.errors import Interrupted
+
+
+def sweep(
+    kind: Annotated[str, typer.Argument(
+        help="What to sweep: voxels (voxels per axis), cycle (cycle duration, s) or breathing "
+             "(pattern names of sample_configs/breathing.yaml, or off).")],
+    style: Annotated[str, typer.Option("--style", help="Style name or style YAML file.")],
+    out: Annotated[Path, typer.Option(
+        "--out", help="Folder for results.csv, the plots, index.html and summary.json; the "
+                      "same command on the same folder resumes an interrupted sweep.")],
+    values: Annotated[str | None, typer.Option(
+        "--values", help="The values, separated by commas: 6,8,10 or 1.2,1.3 or "
+                         "butterfly_every_stroke,off.")] = None,
+    range_: Annotated[str | None, typer.Option(
+        "--range", help="A:B:STEP, B included where a step lands on it: 1.2:1.6:0.05.")] = None,
+    distance: Annotated[float, typer.Option(
+        "--distance", min=1.0, help="Metres each run swims down the lane.")] = 25.0,
+    fluid: FluidOpt = None,
+    voxels: Annotated[int | None, typer.Option(
+        "--voxels", help="Voxels per axis of every run (not for a voxels sweep) [default: the "
+                         "water config's].")] = None,
+    cycle: Annotated[float | None, typer.Option(
+        "--cycle", help="Cycle duration (s) of every run (not for a cycle sweep) [default: the "
+                        "style's].")] = None,
+    breathing: Annotated[str | None, typer.Option(
+        "--breathing", help="Breathing pattern of every run (not for a breathing sweep) "
+                            "[default: the style's].")] = None,
+    backend: Annotated[str, typer.Option(
+        "--backend", help="local (processes on this machine) or ray.")] = "local",
+    workers: Annotated[int | None, typer.Option(
+        "--workers", help="Runs at once [default: one per core].")] = None,
+    address: Annotated[str | None, typer.Option(
+        "--address", help="With --backend ray: the running cluster to join (HOST:PORT, "
+                          "ray://HOST:PORT or auto) [default: a local Ray, started and "
+                          "stopped for the sweep].")] = None,
+    as_json: JsonOpt = False,
+) -> None:
+    """Sweep one parameter over independent swims: results.csv (one row a run, every figure
+    of simulate --json), plots, an HTML page, and the optimum beside the thesis' value."""
+    from app.experiments.plots import summary_line
+    from app.experiments.sweep import SweepSpec, parse_values, run_sweep
+    from common.errors import StrokelabError
+
+    vals = parse_values(kind, values, range_)
+    fixed = {"voxels": voxels, "cycle": cycle, "breathing": breathing}
+    if fixed.get(kind) is not None:
+        raise StrokelabError(f"--{kind}: it is what this sweep varies; give its values with "
+                             "--values or --range")
+    spec = SweepSpec(kind, style, vals, distance_m=distance,
+                     fluid_model=fluid.value if fluid else None, voxels_per_axis=voxels,
+                     cycle_duration_s=cycle, breathing=breathing)
+    try:
+        result = with_progress(f"sweep {kind} ({len(vals)} runs)", lambda progress: run_sweep(
+            spec, out, backend=backend, workers=workers, address=address, progress=progress),
+            quiet=as_json)
+    except Interrupted:
+        csv_path = out / "results.csv"
+        kept = max(0, len(csv_path.read_text().splitlines()) - 1) if csv_path.exists() else 0
+        typer.echo(f"strokelab: sweep interrupted: {kept} of {len(vals)} runs kept in "
+                   f"{csv_path}; run the same command to resume", err=True)
+        raise
+    s = result.summary
+    if as_json:
+        typer.echo(json.dumps({"out": str(out), "resumed": result.resumed, **s},
+                              allow_nan=False))
+        return
+    resumed = f" ({result.resumed} kept from before)" if result.resumed else ""
+    typer.echo(f"sweep {kind} of {style}: {len(result.rows)} runs{resumed}; "
+               f"{summary_line(s)}\nwrote {out}/results.csv, {out}/index.html")
