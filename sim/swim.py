@@ -318,6 +318,7 @@ def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory
     stops = _StopRules(world, settings, style.orientation, su.flip_deg, start, target,
                        aiming=config.seconds is None)
     stop = None
+    work_j = 0.0
     wall = time.perf_counter()
     for step in range(n_steps):
         controller.update()
@@ -327,6 +328,7 @@ def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory
         if stop is not None:
             break
         world.step()
+        work_j += world.servo_power_w() * world.dt_s  # the servos' work over this step
         if step % 100 == 0:
             report(progress, "swim", step * world.dt_s, n_steps * world.dt_s)
     wall = time.perf_counter() - wall
@@ -343,7 +345,9 @@ def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory
                         realtime_factor=world.data.time / max(wall, 1e-9))
     summary.update(voxels_per_axis=water_cfg.voxels_per_axis,
                    fluid_model=water_cfg.fluid_model, breathing=su.breathing.name,
-                   stop_reason=reason, stop_detail=detail)
+                   stop_reason=reason, stop_detail=detail, servo_work_j=work_j,
+                   distance_per_kj=(summary["distance_m"] / (work_j / 1000.0)
+                                    if work_j > 0 else None))
     traj.metadata.update(
         style=style.name, cycle_duration_s=style.cycle_duration_s,
         voxels_per_axis=water_cfg.voxels_per_axis, fluid_model=water_cfg.fluid_model,

@@ -100,6 +100,10 @@ class World:
                                    dtype=int)
         self._ball_idx = [np.array([self._targets.index(n) for n in b.dofs])
                           for b in self._balls]
+        # the body's joint DOFs (every DOF but the free root's): where the servos act
+        self._joint_dofs = np.array([i for i in range(m.nv) if m.dof_jntid[i] !=
+                                     m.joint(ROOT_JOINT).id], dtype=int)
+        self._qvel0 = np.zeros(len(self._joint_dofs))
         # the servos' own gains, so that scale_gains() always scales from them
         self._kp0 = {n: float(m.actuator_gainprm[i, 0]) for n, i in self._act.items()}
         self._damping0 = {n: float(m.dof_damping[m.joint(n).dofadr[0]]) for n in self._act}
@@ -235,6 +239,18 @@ class World:
                              self.ball_quats()[None])[0]
         return dict(zip(self._targets, (float(x) for x in q), strict=True))
 
+    def servo_power_w(self) -> float:
+        """The servos' mechanical power over the last step (W, never negative): over every joint
+        DOF, |torque x joint speed| at the step's start, the torque being the whole stable PD's: its spring (a
+        hinge's actuator force, a ball's applied torque) plus its damping (the joint's damping
+        is the PD's kv + kp dt). Balance and steering act through the same servos, so they are
+        in it; the water's forces (on the bodies, ``xfrc_applied``) are not."""
+        d, j = self.data, self._joint_dofs
+        # the torques of the last step, computed from its starting state (MuJoCo's actuation
+        # and damping, the ball's spring), times the joint speeds they acted on
+        tau = d.qfrc_actuator[j] + d.qfrc_damper[j] + d.qfrc_applied[j]
+        return float(np.abs(tau * self._qvel0).sum())
+
     # --- stepping -------------------------------------------------------------------------------
 
     def step(self, n: int = 1) -> None:
@@ -243,6 +259,7 @@ class World:
         m, d, water = self.model, self.data, self.water
         for _ in range(n):
             t = d.time
+            self._qvel0[:] = d.qvel[self._joint_dofs]  # the step's starting joint speeds
             mujoco.mj_step1(m, d)
             for b in self._balls:
                 b.torque(d)

@@ -52,7 +52,7 @@ def _register() -> None:
     from app.cli.render import render
     from app.cli.report import report
     from app.cli.serve import serve
-    from app.cli.sweep import sweep
+    from app.cli.sweep import optimize, sweep
     from app.cli.swim import float_, model, simulate
     from app.cli.track import track
 
@@ -68,6 +68,7 @@ def _register() -> None:
     app.command()(kinematics)
     app.command()(serve)
     app.command()(sweep)
+    app.command()(optimize)
 
 
 _register()

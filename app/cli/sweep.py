@@ -1,4 +1,5 @@
-"""``strokelab sweep``: the thesis' parameter sweeps (:mod:`app.experiments.sweep`)."""
+"""``strokelab sweep`` and ``optimize``: the thesis' parameter sweeps
+(:mod:`app.experiments.sweep`) and CMA-ES on a style (:mod:`app.experiments.optimize`)."""
 
 from __future__ import annotations
 
@@ -80,3 +81,48 @@ def sweep(
     resumed = f" ({result.resumed} kept from before)" if result.resumed else ""
     typer.echo(f"sweep {kind} of {style}: {len(result.rows)} runs{resumed}; "
                f"{summary_line(s)}\nwrote {out}/results.csv, {out}/index.html")
+
+
+def optimize(
+    style: Annotated[str, typer.Option("--style", help="Style name or style YAML file to start "
+                                                       "from.")],
+    out: Annotated[Path, typer.Option(
+        "--out", help="Folder for best_style.yaml, evaluations.csv, convergence.png, "
+                      "report.json and index.html.")],
+    objective: Annotated[str, typer.Option(
+        "--objective", help="speed (mean m/s) or efficiency (metres per kJ of the servos' "
+                            "work).")] = "speed",
+    params: Annotated[str, typer.Option(
+        "--params", help="What to search, comma-separated: cycle, breathing, poses (every "
+                         "key-pose joint target, within the joint's limits).")] = "cycle,poses",
+    budget: Annotated[int, typer.Option("--budget", help="Swims in all.")] = 48,
+    distance: Annotated[float, typer.Option(
+        "--distance", min=1.0, help="Metres each evaluation swims.")] = 15.0,
+    seed: Annotated[int, typer.Option("--seed", help="Seed of the search.")] = 1,
+    popsize: Annotated[int | None, typer.Option(
+        "--popsize", help="Candidates a generation [default: CMA-ES's, 4 + 3 ln n].")] = None,
+    fluid: FluidOpt = None,
+    backend: Annotated[str, typer.Option(
+        "--backend", help="local (processes on this machine) or ray.")] = "local",
+    workers: Annotated[int | None, typer.Option(
+        "--workers", help="Swims at once [default: one per core].")] = None,
+    address: Annotated[str | None, typer.Option(
+        "--address", help="With --backend ray: the running cluster to join.")] = None,
+    as_json: JsonOpt = False,
+) -> None:
+    """Optimise a style with CMA-ES (cycle, breathing, key-pose targets) for speed or
+    efficiency; writes the best style (simulate --style FILE swims it) and the convergence."""
+    from app.experiments.optimize import OptimizeSpec, summary_line
+    from app.experiments.optimize import optimize as run
+
+    spec = OptimizeSpec(style, objective, tuple(p.strip() for p in params.split(",")),
+                        budget=budget, distance_m=distance, seed=seed, popsize=popsize,
+                        fluid_model=fluid.value if fluid else None)
+    result = with_progress(f"optimize {objective}", lambda progress: run(
+        spec, out, backend=backend, workers=workers, address=address, progress=progress),
+        quiet=as_json)
+    rep = json.loads((out / "report.json").read_text())
+    if as_json:
+        typer.echo(json.dumps(rep, allow_nan=False))
+        return
+    typer.echo(f"{summary_line(rep)}\nwrote {result.best_style}, {out}/index.html")

@@ -18,7 +18,8 @@ FLOAT_KEYS = ("draft_m", "equilibrium_height_m", "roll_deg", "pitch_deg", "realt
               "voxels_per_axis", "fluid_model")
 SUMMARY_KEYS = ("style", "distance_m", "time_s", "reached_target", "stop_reason",
                 "mean_speed_mps", "speed_cv", "stroke_rate_cpm", "stroke_length_m", "cycles",
-                "max_roll_deg", "realtime_factor", "voxels_per_axis", "fluid_model", "breathing")
+                "max_roll_deg", "servo_work_j", "distance_per_kj", "realtime_factor",
+                "voxels_per_axis", "fluid_model", "breathing")
 
 
 def _configs(swimmer: Path | None, water: Path | None, voxels: int | None, fluid):

@@ -23,7 +23,7 @@ PARAM_COLUMNS = ("run", "sweep", "value", "style", "goal_distance_m", "cycle_dur
 # above) and the time to the goal (the thesis' figures 5.3-5.6: time_s of a run that reached it)
 METRIC_COLUMNS = ("status", "error", "distance_m", "time_s", "reached_target", "stop_reason",
                   "mean_speed_mps", "speed_cv", "stroke_rate_cpm", "stroke_length_m", "cycles",
-                  "max_roll_deg", "time_to_goal_s")
+                  "max_roll_deg", "servo_work_j", "distance_per_kj", "time_to_goal_s")
 # what depends on the machine and its load: left out when two sweeps' rows are compared
 WALL_COLUMNS = ("realtime_factor", "steps_per_s", "wall_s")
 COLUMNS = PARAM_COLUMNS + METRIC_COLUMNS + WALL_COLUMNS

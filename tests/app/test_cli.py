@@ -82,7 +82,8 @@ def test_console_script_usage_error_has_no_traceback():
 SIMULATE_KEYS = {"style", "distance_m", "time_s", "reached_target", "stop_reason",
                  "mean_speed_mps",
                  "speed_cv", "stroke_rate_cpm", "stroke_length_m", "cycles", "max_roll_deg",
-                 "realtime_factor", "voxels_per_axis", "fluid_model", "breathing"}
+                 "servo_work_j", "distance_per_kj", "realtime_factor", "voxels_per_axis",
+                 "fluid_model", "breathing"}
 
 
 def test_simulate_json_has_exactly_the_keys_and_writes_the_trajectory(tmp_path, capsys):

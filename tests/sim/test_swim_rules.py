@@ -18,7 +18,7 @@ from sim.swim import STOP_REASONS
 SUMMARY_KEYS = {"style", "distance_m", "time_s", "reached_target", "mean_speed_mps", "speed_cv",
                 "stroke_rate_cpm", "stroke_length_m", "cycles", "max_roll_deg",
                 "realtime_factor", "voxels_per_axis", "fluid_model", "breathing", "stop_reason",
-                "stop_detail", "notes"}
+                "stop_detail", "notes", "servo_work_j", "distance_per_kj"}
 
 
 def _settings(tmp_path, **changes):
