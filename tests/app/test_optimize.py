@@ -11,7 +11,6 @@ import yaml
 
 from app.cli import main
 from app.experiments.optimize import OptimizeSpec, optimize, parameters
-from common.errors import StrokelabError
 from common.paths import sample_configs_dir
 
 DIST_M = 8.0
