@@ -241,10 +241,11 @@ class World:
 
     def servo_power_w(self) -> float:
         """The servos' mechanical power over the last step (W, never negative): over every joint
-        DOF, |torque x joint speed| at the step's start, the torque being the whole stable PD's: its spring (a
-        hinge's actuator force, a ball's applied torque) plus its damping (the joint's damping
-        is the PD's kv + kp dt). Balance and steering act through the same servos, so they are
-        in it; the water's forces (on the bodies, ``xfrc_applied``) are not."""
+        DOF, |torque x joint speed| at the step's start, the torque being the whole stable PD's:
+        its spring (a hinge's actuator force, a ball's applied torque) plus its damping (the
+        joint's damping is the PD's kv + kp dt). Balance and steering act through the same
+        servos, so they are in it; the water's forces (on the bodies, ``xfrc_applied``) are
+        not."""
         d, j = self.data, self._joint_dofs
         # the torques of the last step, computed from its starting state (MuJoCo's actuation
         # and damping, the ball's spring), times the joint speeds they acted on
