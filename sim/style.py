@@ -85,6 +85,15 @@ def _is_leg(name: str) -> bool:
     return base.split("_", 1)[0] in LEG_JOINTS
 
 
+class AdaptiveGainsConfig(Strict):
+    """Gains that follow the cycle (the thesis' proposal for its cycle-duration findings, 5.2):
+    every servo's kp and damping times ``(reference_cycle_s / cycle) ** exponent``, so that a
+    shorter cycle swims with stronger servos and a longer one with weaker."""
+
+    reference_cycle_s: Annotated[float, Field(gt=0)]  # the cycle the gains are right for
+    exponent: Annotated[float, Field(gt=0, le=3)] = 1.0
+
+
 class StyleConfig(Strict):
     """One style file."""
 
@@ -93,6 +102,7 @@ class StyleConfig(Strict):
     alternate: bool
     breathing: str
     gain_scale: dict[str, Annotated[float, Field(gt=0)]] = Field(default_factory=dict)
+    adaptive_gains: AdaptiveGainsConfig | None = None  # off unless given
     key_poses: list[KeyPoseConfig] = Field(min_length=2)
     legs: LegsConfig | None = None
     analysis_phases: list[AnalysisPhaseConfig] = Field(default_factory=list)
@@ -323,10 +333,16 @@ def load_style(name_or_path: str | Path, body: Body,
         if joint not in joints:
             raise source.error(("gain_scale", joint),
                                f"unknown joint {joint!r}; known: {', '.join(sorted(joints))}")
-    gains = {d.name: cfg.gain_scale.get(s.joint, 1.0) for s in body.segments for d in s.dofs}
+    cycle = cycle_duration_s or cfg.cycle_duration_s
+    adapt = 1.0
+    if cfg.adaptive_gains is not None:
+        a = cfg.adaptive_gains
+        adapt = (a.reference_cycle_s / cycle) ** a.exponent
+    gains = {d.name: adapt * cfg.gain_scale.get(s.joint, 1.0) for s in body.segments
+             for d in s.dofs}
     return Style(
         name=path.stem, orientation=cfg.orientation,
-        cycle_duration_s=cycle_duration_s or cfg.cycle_duration_s,
+        cycle_duration_s=cycle,
         phases=tuple(p.phase for p in cfg.key_poses), clocks=_clocks(body, cfg, source),
         gain_scale=gains, breathing=cfg.breathing, source=str(path),
         analysis_phases=tuple((p.name, p.starts) for p in cfg.analysis_phases),

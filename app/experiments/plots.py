@@ -64,7 +64,8 @@ def summarize(spec, rows: list[dict[str, str]]) -> dict[str, Any]:
     return s
 
 
-def _figure(kind: str, rows, ys: list[tuple[str, str]], title: str):
+def _figure(kind: str, rows, ys: list[tuple[str, str]], title: str,
+            band: tuple[float, float] | None = None, band_label: str = ""):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -85,6 +86,8 @@ def _figure(kind: str, rows, ys: list[tuple[str, str]], title: str):
         for r in bad:
             ax.axvline(float(r["value"]), color="#c0392b", lw=0.8, ls=":")
         ax.plot([], [], color="#c0392b", ls=":", label="failed run")
+    if band is not None:
+        ax.axvspan(*band, color="#f1c40f", alpha=0.25, label=band_label)
     ax.set_xlabel(LABELS[kind])
     ax.set_title(title, fontsize=10)
     ax.grid(alpha=0.3)
@@ -111,8 +114,10 @@ def write_outputs(spec, rows: list[dict[str, str]], out: Path) -> tuple[list[Pat
             ("steps_per_s", "physics steps per second"),
         ], f"Simulation rate against voxel resolution ({where})")))
     else:
+        band = THESIS_CYCLE_S.get(spec.style) if spec.kind == "cycle" else None
         figs.append(("time.png", _figure(spec.kind, rows, [("time_to_goal_s", "time to goal (s)")],
-                                         f"Time to the goal ({where})")))
+                                         f"Time to the goal ({where})", band,
+                                         "the thesis' fastest cycles")))
         figs.append(("speed.png", _figure(spec.kind, rows, [("mean_speed_mps",
                                                              "mean speed (m/s)")],
                                           f"Mean speed ({where})")))

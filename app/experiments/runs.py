@@ -25,7 +25,9 @@ METRIC_COLUMNS = ("status", "error", "distance_m", "time_s", "reached_target", "
                   "mean_speed_mps", "speed_cv", "stroke_rate_cpm", "stroke_length_m", "cycles",
                   "max_roll_deg", "servo_work_j", "distance_per_kj", "time_to_goal_s")
 # what depends on the machine and its load: left out when two sweeps' rows are compared
-WALL_COLUMNS = ("realtime_factor", "steps_per_s", "wall_s")
+# (peak_rss_mb: the peak resident memory of the process that ran it, so far: a local pool's
+# process is the run's own, a Ray worker's may have run others before)
+WALL_COLUMNS = ("realtime_factor", "steps_per_s", "wall_s", "peak_rss_mb")
 COLUMNS = PARAM_COLUMNS + METRIC_COLUMNS + WALL_COLUMNS
 # stop reasons that make a run failed (its figures are kept, with the reason in `error`)
 FAILED_STOPS = ("flipped", "wall", "missed")
@@ -49,7 +51,8 @@ def swim_row(params: dict[str, Any], progress: Progress | None = None) -> dict[s
                             breathing=params.get("breathing"))
         traj = simulate(config, progress)
     except StrokelabError as e:
-        row.update(status="failed", error=str(e), wall_s=time.perf_counter() - wall)
+        row.update(status="failed", error=str(e), wall_s=time.perf_counter() - wall,
+                   peak_rss_mb=_peak_rss_mb())
         return row
     s = traj.metadata["summary"]
     dt_s = float(traj.metadata["timestep_s"])
@@ -61,7 +64,7 @@ def swim_row(params: dict[str, Any], progress: Progress | None = None) -> dict[s
         time_to_goal_s=float(s["time_s"]) if s["reached_target"] else None,
         realtime_factor=s["realtime_factor"],
         steps_per_s=s["realtime_factor"] / dt_s if s["realtime_factor"] else None,
-        wall_s=time.perf_counter() - wall)
+        wall_s=time.perf_counter() - wall, peak_rss_mb=_peak_rss_mb())
     stop = s.get("stop_reason")
     if stop in FAILED_STOPS:
         row.update(status="failed", error=f"{stop}: {s.get('stop_detail') or stop}")
@@ -72,3 +75,8 @@ def swim_row(params: dict[str, Any], progress: Progress | None = None) -> dict[s
             row[k] = None
     return row
 
+
+def _peak_rss_mb() -> float:
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # KiB on Linux

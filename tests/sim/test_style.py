@@ -179,3 +179,51 @@ def test_a_style_posed_for_a_ball_shoulder_gets_one(tmp_path, swimmer_cfg):
     path.write_text(path.read_text().replace("[shoulder]", "[elbow_x]"))
     with pytest.raises(ConfigError, match=r"ball_joints\.0: unknown joint 'elbow_x'"):
         body_for_style(swimmer_cfg, path)
+
+
+def test_adaptive_gains_follow_the_cycle(tmp_path, swimmer_cfg):
+    """Switched on in the style file, every servo's gain scale is (reference / cycle) **
+    exponent: stronger for a shorter cycle, weaker for a longer one, 1 at the reference."""
+    import yaml
+
+    from sim.style import body_for_style
+
+    src = styles_dir() / "butterfly.yaml"
+    data = yaml.safe_load(src.read_text())
+    plain = tmp_path / "plain.yaml"
+    plain.write_text(yaml.safe_dump(data, sort_keys=False))
+    data["adaptive_gains"] = {"reference_cycle_s": 1.0, "exponent": 1.5}
+    adaptive = tmp_path / "adaptive.yaml"
+    adaptive.write_text(yaml.safe_dump(data, sort_keys=False))
+    body = body_for_style(swimmer_cfg, adaptive)
+    for cycle in (0.8, 1.0, 1.6):
+        a = load_style(adaptive, body, cycle).gain_scale
+        p = load_style(plain, body, cycle).gain_scale
+        assert a.keys() == p.keys()
+        for k in a:
+            assert a[k] == pytest.approx(p[k] * (1.0 / cycle) ** 1.5)
+    data["adaptive_gains"] = {"reference_cycle_s": 1.0, "exponent": 0}
+    adaptive.write_text(yaml.safe_dump(data, sort_keys=False))
+    with pytest.raises(ConfigError, match=r"adaptive_gains.exponent: .*greater than 0"):
+        load_style(adaptive, body)
+
+
+@pytest.mark.slow
+def test_adaptive_gains_change_a_short_cycle_s_swim(tmp_path):
+    import yaml
+
+    from sim import SwimConfig, simulate
+
+    data = yaml.safe_load((styles_dir() / "butterfly.yaml").read_text())
+    data["adaptive_gains"] = {"reference_cycle_s": 1.0, "exponent": 1.0}
+    adaptive = tmp_path / "adaptive.yaml"
+    adaptive.write_text(yaml.safe_dump(data, sort_keys=False))
+    runs = {}
+    for name, style in (("plain", "butterfly"), ("adaptive", str(adaptive))):
+        for cycle in (0.8, 1.0):
+            s = simulate(SwimConfig(style=style, distance_m=10.0, cycle_duration_s=cycle))
+            runs[name, cycle] = s.metadata["summary"]
+    # at the reference cycle the same swim; away from it, another (stronger servos)
+    assert runs["adaptive", 1.0]["mean_speed_mps"] == runs["plain", 1.0]["mean_speed_mps"]
+    assert runs["adaptive", 0.8]["mean_speed_mps"] != runs["plain", 0.8]["mean_speed_mps"]
+    assert runs["adaptive", 0.8]["servo_work_j"] != runs["plain", 0.8]["servo_work_j"]
