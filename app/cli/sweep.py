@@ -39,6 +39,9 @@ def sweep(
     breathing: Annotated[str | None, typer.Option(
         "--breathing", help="Breathing pattern of every run (not for a breathing sweep) "
                             "[default: the style's].")] = None,
+    water: Annotated[Path | None, typer.Option(
+        "--water", help="Water and pool config [default: sample_configs/water.yaml; "
+                        "sample_configs/water_long.yaml for the thesis' 100 m].")] = None,
     backend: Annotated[str, typer.Option(
         "--backend", help="local (processes on this machine) or ray.")] = "local",
     workers: Annotated[int | None, typer.Option(
@@ -62,7 +65,8 @@ def sweep(
                              "--values or --range")
     spec = SweepSpec(kind, style, vals, distance_m=distance,
                      fluid_model=fluid.value if fluid else None, voxels_per_axis=voxels,
-                     cycle_duration_s=cycle, breathing=breathing)
+                     cycle_duration_s=cycle, breathing=breathing,
+                     water=str(water.resolve()) if water else None)
     try:
         result = with_progress(f"sweep {kind} ({len(vals)} runs)", lambda progress: run_sweep(
             spec, out, backend=backend, workers=workers, address=address, progress=progress),

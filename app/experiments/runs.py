@@ -18,7 +18,7 @@ from common.progress import Progress
 # the run's parameters: the swept one and the others, as simulate was given them (None: the
 # default of the style or the water config) and as the swim used them
 PARAM_COLUMNS = ("run", "sweep", "value", "style", "goal_distance_m", "cycle_duration_s",
-                 "voxels_per_axis", "fluid_model", "breathing")
+                 "voxels_per_axis", "fluid_model", "breathing", "water")
 # the figures of `strokelab simulate --json` (app/cli/swim.py SUMMARY_KEYS, less the parameters
 # above) and the time to the goal (the thesis' figures 5.3-5.6: time_s of a run that reached it)
 METRIC_COLUMNS = ("status", "error", "distance_m", "time_s", "reached_target", "stop_reason",
@@ -48,7 +48,7 @@ def swim_row(params: dict[str, Any], progress: Progress | None = None) -> dict[s
                             cycle_duration_s=params.get("cycle_duration_s"),
                             voxels_per_axis=params.get("voxels_per_axis"),
                             fluid_model=params.get("fluid_model"),
-                            breathing=params.get("breathing"))
+                            breathing=params.get("breathing"), water=params.get("water"))
         traj = simulate(config, progress)
     except StrokelabError as e:
         row.update(status="failed", error=str(e), wall_s=time.perf_counter() - wall,

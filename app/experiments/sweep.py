@@ -50,6 +50,7 @@ class SweepSpec:
     voxels_per_axis: int | None = None
     cycle_duration_s: float | None = None
     breathing: str | None = None
+    water: str | None = None  # a water config file (default sample_configs/water.yaml)
 
     def runs(self) -> list[dict[str, Any]]:
         """The runs' parameters (:data:`app.experiments.runs.PARAM_COLUMNS`), in order."""
@@ -58,7 +59,7 @@ class SweepSpec:
         base = {"sweep": self.kind, "style": self.style, "goal_distance_m": self.distance_m,
                 "cycle_duration_s": self.cycle_duration_s,
                 "voxels_per_axis": self.voxels_per_axis, "fluid_model": self.fluid_model,
-                "breathing": self.breathing}
+                "breathing": self.breathing, "water": self.water}
         return [{**base, "run": i, "value": v, key: v} for i, v in enumerate(self.values)]
 
     def to_json(self) -> dict:
@@ -165,7 +166,8 @@ def check(spec: SweepSpec) -> None:
             check_swim(SwimConfig(style=p["style"], distance_m=p["goal_distance_m"],
                                   cycle_duration_s=p["cycle_duration_s"],
                                   voxels_per_axis=p["voxels_per_axis"],
-                                  fluid_model=p["fluid_model"], breathing=p["breathing"]))
+                                  fluid_model=p["fluid_model"], breathing=p["breathing"],
+                                  water=p["water"]))
         except pydantic.ValidationError as e:
             first = e.errors()[0]
             raise StrokelabError(f"{what}: {'.'.join(map(str, first['loc']))}: "

@@ -207,3 +207,28 @@ def test_cli_errors_are_one_line(tmp_path, capsys):
                  "x:1", "--out", str(tmp_path / "o")]) == 2
     assert capsys.readouterr().err.strip() == (
         "strokelab: error: --address: only with --backend ray (the Ray cluster to join)")
+
+
+def test_the_long_water_is_the_pool_made_longer_and_nothing_else():
+    from common.paths import sample_configs_dir
+    from sim.config import WaterConfig
+
+    base = WaterConfig.load(sample_configs_dir() / "water.yaml")
+    long = WaterConfig.load(sample_configs_dir() / "water_long.yaml")
+    assert long.pool.length_m >= 2.0 + 100.0 + 1.0  # the start, 100 m, the wall margin
+    assert long.model_copy(update={"pool": base.pool}) == base
+
+
+@pytest.mark.slow
+def test_a_sweep_in_the_long_water_swims_100_m(tmp_path):
+    from common.paths import sample_configs_dir
+
+    spec = SweepSpec("breathing", "butterfly", ("off",), distance_m=100.0,
+                     water=str(sample_configs_dir() / "water_long.yaml"))
+    r = run_sweep(spec, tmp_path / "o", workers=1)
+    row = r.rows[0]
+    assert row["status"] == "ok" and row["reached_target"] == "true", row
+    assert float(row["distance_m"]) > 95.0
+    with pytest.raises(StrokelabError, match="breathing off: "):
+        run_sweep(SweepSpec("breathing", "butterfly", ("off",), distance_m=100.0),
+                  tmp_path / "short")
