@@ -17,11 +17,16 @@ from common.errors import Interrupted
 def sweep(
     kind: Annotated[str, typer.Argument(
         help="What to sweep: voxels (voxels per axis), cycle (cycle duration, s) or breathing "
-             "(pattern names of sample_configs/breathing.yaml, or off).")],
-    style: Annotated[str, typer.Option("--style", help="Style name or style YAML file.")],
+             "(pattern names of sample_configs/breathing.yaml, or off); thesis: the thesis' "
+             "chapter 5, all of it (no --style or values).")],
     out: Annotated[Path, typer.Option(
         "--out", help="Folder for results.csv, the plots, index.html and summary.json; the "
                       "same command on the same folder resumes an interrupted sweep.")],
+    style: Annotated[str | None, typer.Option(
+        "--style", help="Style name or style YAML file.")] = None,
+    docs: Annotated[Path | None, typer.Option(
+        "--docs", help="thesis: also write this page (docs/experiments.md) from the rows, its "
+                       "figures in a folder of its name beside it.")] = None,
     values: Annotated[str | None, typer.Option(
         "--values", help="The values, separated by commas: 6,8,10 or 1.2,1.3 or "
                          "butterfly_every_stroke,off.")] = None,
@@ -58,6 +63,12 @@ def sweep(
     from app.experiments.sweep import SweepSpec, parse_values, run_sweep
     from common.errors import StrokelabError
 
+    if kind == "thesis":
+        return _thesis(out, style, values, range_, docs, backend, workers, address, as_json)
+    if style is None:
+        raise StrokelabError("--style: give the style to sweep (a name or a style YAML file)")
+    if docs is not None:
+        raise StrokelabError("--docs: only for sweep thesis")
     vals = parse_values(kind, values, range_)
     fixed = {"voxels": voxels, "cycle": cycle, "breathing": breathing}
     if fixed.get(kind) is not None:
@@ -85,6 +96,33 @@ def sweep(
     resumed = f" ({result.resumed} kept from before)" if result.resumed else ""
     typer.echo(f"sweep {kind} of {style}: {len(result.rows)} runs{resumed}; "
                f"{summary_line(s)}\nwrote {out}/results.csv, {out}/index.html")
+
+
+def _thesis(out: Path, style, values, range_, docs, backend, workers, address,
+            as_json: bool) -> None:
+    from app.experiments.plots import summary_line
+    from app.experiments.thesis import run_thesis
+    from common.errors import StrokelabError
+
+    given = [f for f, v in (("--style", style), ("--values", values), ("--range", range_))
+             if v is not None]
+    if given:
+        raise StrokelabError(f"{', '.join(given)}: sweep thesis runs the thesis' own set; "
+                             "leave them out")
+    try:
+        done = with_progress("sweep thesis", lambda progress: run_thesis(
+            out, backend, workers, address, docs, progress), quiet=as_json)
+    except Interrupted:
+        typer.echo(f"strokelab: sweep thesis interrupted: the finished runs are kept under "
+                   f"{out}; run the same command to resume", err=True)
+        raise
+    if as_json:
+        typer.echo(json.dumps({e.folder: r.summary for e, r in done}, allow_nan=False))
+        return
+    for e, r in done:
+        typer.echo(f"{e.folder} (figure {e.figure}): {summary_line(r.summary)}")
+    if docs is not None:
+        typer.echo(f"wrote {docs}")
 
 
 def optimize(

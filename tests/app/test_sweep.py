@@ -232,3 +232,27 @@ def test_a_sweep_in_the_long_water_swims_100_m(tmp_path):
     with pytest.raises(StrokelabError, match="breathing off: "):
         run_sweep(SweepSpec("breathing", "butterfly", ("off",), distance_m=100.0),
                   tmp_path / "short")
+
+
+def test_the_thesis_set_covers_chapter_5_and_simulate_accepts_every_run():
+    from app.experiments.sweep import check
+    from app.experiments.thesis import experiments
+
+    exps = experiments()
+    assert {e.figure for e in exps} == {"5.1-5.2", "5.3", "5.4", "5.5", "5.6"}
+    assert {e.spec.fluid_model for e in exps} == {"surface", "thesis"}
+    assert len({e.folder for e in exps}) == len(exps)
+    for e in exps:
+        check(e.spec)  # raises with the value simulate would refuse
+    cyc = [e.spec for e in exps if e.spec.kind == "cycle"]
+    assert {(s.style, s.distance_m) for s in cyc} == {
+        (st, d) for st in ("butterfly", "front_crawl", "backstroke") for d in (25.0, 50.0)}
+    assert all(s.voxels_per_axis == 9 for s in cyc)  # the thesis' resolution for these
+
+
+def test_sweep_thesis_takes_no_style_or_values(tmp_path, capsys):
+    assert main(["sweep", "thesis", "--style", "butterfly", "--out", str(tmp_path / "o")]) == 2
+    assert capsys.readouterr().err.strip() == (
+        "strokelab: error: --style: sweep thesis runs the thesis' own set; leave them out")
+    assert main(["sweep", "cycle", "--values", "1", "--out", str(tmp_path / "o")]) == 2
+    assert "--style: give the style to sweep" in capsys.readouterr().err

@@ -1,0 +1,166 @@
+"""The thesis' chapter 5, all of it (``strokelab sweep thesis``): speed and simulation rate
+against voxel resolution (figures 5.1, 5.2), time to the goal against the cycle duration for
+butterfly, front crawl and backstroke at 25 and 50 m (5.3-5.5), and the breathing patterns over
+100 m (5.6); each with today's drag law and with the thesis' own (``--fluid thesis``). Each is
+one sweep (:mod:`app.experiments.sweep`) in its own folder under ``out``, so an interrupted set
+resumes; then ``docs/experiments.md``'s tables are written from their rows.
+
+The thesis' joint set (Table 3.1) refuses today's styles (its shoulder stops short of the
+crawl's reach), so these run on the human joint set only; see docs/experiments.md.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from dataclasses import dataclass
+from pathlib import Path
+
+from app.experiments.plots import THESIS_CYCLE_S, THESIS_VOXELS
+from app.experiments.sweep import SweepResult, SweepSpec, run_sweep
+from common.files import atomic_write_text
+from common.paths import sample_configs_dir
+from common.progress import Progress
+
+CYCLE_STYLES = ("butterfly", "front_crawl", "backstroke")
+CYCLES = tuple(round(0.6 + 0.1 * i, 1) for i in range(19))  # 0.6-2.4 s, the human range's core
+VOXELS = (2, 4, 6, 8, 10, 12)
+BREATHING = {"butterfly": ("off", "butterfly_every_stroke", "butterfly_every_2nd",
+                           "butterfly_every_3rd"),
+             "front_crawl": ("off", "crawl_every_2nd", "crawl_every_4th", "crawl_bilateral"),
+             "backstroke": ("off", "backstroke_every_2nd", "backstroke_every_3rd"),
+             "breaststroke": ("off", "breaststroke_every_stroke")}
+FLUIDS = ("surface", "thesis")
+
+
+@dataclass(frozen=True)
+class Experiment:
+    figure: str  # the thesis' figure
+    folder: str
+    spec: SweepSpec
+
+
+def experiments() -> list[Experiment]:
+    long_water = str(sample_configs_dir() / "water_long.yaml")
+    out: list[Experiment] = []
+    for fluid in FLUIDS:
+        out.append(Experiment("5.1-5.2", f"{fluid}/voxels_front_crawl",
+                              SweepSpec("voxels", "front_crawl", VOXELS, 25.0, fluid)))
+        for style in CYCLE_STYLES:
+            for dist in (25.0, 50.0):
+                out.append(Experiment(
+                    {"butterfly": "5.3", "front_crawl": "5.4", "backstroke": "5.5"}[style],
+                    f"{fluid}/cycle_{style}_{dist:g}m",
+                    SweepSpec("cycle", style, CYCLES, dist, fluid, voxels_per_axis=9,
+                              water=long_water)))
+        for style, patterns in BREATHING.items():
+            out.append(Experiment("5.6", f"{fluid}/breathing_{style}_100m",
+                                  SweepSpec("breathing", style, patterns, 100.0, fluid,
+                                            water=long_water)))
+    return out
+
+
+def run_thesis(out: Path, backend: str = "local", workers: int | None = None,
+               address: str | None = None, docs: Path | None = None,
+               progress: Progress | None = None) -> list[tuple[Experiment, SweepResult]]:
+    """Every experiment into ``out``; with ``docs``, the page written there (its figures
+    beside it, in ``<docs stem>/``)."""
+    done = []
+    exps = experiments()
+    for i, e in enumerate(exps):
+        def step(stage, d, total, _i=i, _e=e):
+            if progress is not None:
+                progress(f"{_e.folder} ({_i + 1}/{len(exps)})", d, total)
+
+        done.append((e, run_sweep(e.spec, Path(out) / e.folder, backend, workers, address,
+                                  step)))
+    if docs is not None:
+        write_docs(done, Path(docs))
+    return done
+
+
+def _f(r, k):
+    v = r.get(k, "")
+    return float(v) if v not in ("", None) else None
+
+
+def _fmt(v, spec=".2f") -> str:
+    return "–" if v is None else format(v, spec)
+
+
+def write_docs(done: list[tuple[Experiment, SweepResult]], docs: Path) -> None:
+    """docs/experiments.md from the sweeps' rows, with their plots copied beside it."""
+    fig_dir = docs.parent / docs.stem
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    by = {e.folder: (e, r) for e, r in done}
+    lines = [
+        "# The thesis' experiments (chapter 5), run again",
+        "",
+        "Written by `strokelab sweep thesis --out OUT --docs docs/experiments.md` from the rows "
+        "of its sweeps (each a `results.csv` under OUT; the plots are copied to "
+        f"`{fig_dir.name}/`). Every run is one simulation from the start down the lane; "
+        "`surface` is today's drag law, `thesis` the thesis' own (docs/physics.md). The thesis' "
+        "joint set (Table 3.1) refuses today's styles, so every run uses the human joint set.",
+        "",
+    ]
+    # 5.1-5.2
+    lines += ["## Voxel resolution (figures 5.1, 5.2): front crawl, 25 m", "",
+              "| voxels per axis | " + " | ".join(f"speed m/s ({f})" for f in FLUIDS) + " | "
+              + " | ".join(f"steps/s ({f})" for f in FLUIDS) + " |",
+              "|---|" + "---|" * (2 * len(FLUIDS))]
+    vox = {f: by[f"{f}/voxels_front_crawl"][1] for f in FLUIDS}
+    for i, n in enumerate(VOXELS):
+        cells = [_fmt(_f(vox[f].rows[i], "mean_speed_mps"), ".3f") for f in FLUIDS]
+        cells += [_fmt(_f(vox[f].rows[i], "steps_per_s"), ".0f") for f in FLUIDS]
+        lines.append(f"| {n} | " + " | ".join(cells) + " |")
+    plateau = {f: vox[f].summary.get("speed_plateau_voxels") for f in FLUIDS}
+    lines += ["", f"Speed gains stay under 1% from {plateau['surface']} voxels per axis on "
+                  f"(surface law) and from {plateau['thesis']} (thesis law); the thesis: "
+                  f"{THESIS_VOXELS['speed_plateau']}. The thesis' frame rate fell below 30 fps "
+                  f"above {THESIS_VOXELS['realtime_max']} voxels (Unity, rendering included); "
+                  "here the physics alone runs at the steps per second above (one core, "
+                  "timestep 0.01 s: 100 steps/s is real time).", ""]
+    for f in FLUIDS:
+        for png in ("speed.png", "realtime.png"):
+            _copy(vox[f].out / png, fig_dir / f"voxels_{f}_{png}")
+        lines.append(f"![speed, {f}]({fig_dir.name}/voxels_{f}_speed.png)")
+    lines.append("")
+    # 5.3-5.5
+    lines += ["## Cycle duration (figures 5.3-5.5): the fastest cycle to the goal, 9 voxels",
+              "", "| style | distance | surface law: fastest cycle s (time s) | thesis law: "
+              "fastest cycle s (time s) | the thesis | failed runs (surface / thesis) |",
+              "|---|---|---|---|---|---|"]
+    for style in CYCLE_STYLES:
+        for dist in (25.0, 50.0):
+            cells = []
+            fails = []
+            for f in FLUIDS:
+                _, r = by[f"{f}/cycle_{style}_{dist:g}m"]
+                s = r.summary
+                cells.append(f"{_fmt(s.get('best_value'), 'g')} "
+                             f"({_fmt(s.get('best_time_to_goal_s'))})")
+                fails.append(str(len(s["failed"])))
+                _copy(r.out / "time.png", fig_dir / f"cycle_{style}_{dist:g}m_{f}.png")
+            th = THESIS_CYCLE_S[style]
+            lines.append(f"| {style} | {dist:g} m | {cells[0]} | {cells[1]} | "
+                         f"{th[0]:g}-{th[1]:g} s | {' / '.join(fails)} |")
+    lines.append("")
+    for style in CYCLE_STYLES:
+        lines.append(f"![{style}, 25 m]({fig_dir.name}/cycle_{style}_25m_surface.png)")
+    lines.append("")
+    # 5.6
+    lines += ["## Breathing patterns over 100 m (figure 5.6)", "",
+              "| style | pattern | time s (surface) | time s (thesis) |", "|---|---|---|---|"]
+    for style, patterns in BREATHING.items():
+        for i, p in enumerate(patterns):
+            cells = [_fmt(_f(by[f"{f}/breathing_{style}_100m"][1].rows[i], "time_to_goal_s"))
+                     for f in FLUIDS]
+            lines.append(f"| {style} | {p} | {cells[0]} | {cells[1]} |")
+    lines.append("")
+    atomic_write_text(docs, "\n".join(lines) + "\n")
+
+
+def _copy(src: Path, dst: Path) -> None:
+    tmp = dst.with_name(f".{dst.name}.{os.getpid()}.tmp")
+    shutil.copyfile(src, tmp)
+    os.replace(tmp, dst)
