@@ -40,8 +40,26 @@ class Experiment:
     spec: SweepSpec
 
 
-def experiments() -> list[Experiment]:
+def adaptive_style(out: Path, style: str = "butterfly") -> Path:
+    """``style`` with adaptive gains switched on (reference: its own cycle, exponent 1),
+    written under ``out`` (the same file every time, so its sweep resumes)."""
+    import yaml
+
+    from sim.style import style_path
+
+    data = yaml.safe_load(style_path(style).read_text())
+    data["adaptive_gains"] = {"reference_cycle_s": data["cycle_duration_s"], "exponent": 1.0}
+    path = Path(out) / "styles" / f"{style}_adaptive.yaml"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    text = yaml.safe_dump(data, sort_keys=False)
+    if not path.exists() or path.read_text() != text:
+        atomic_write_text(path, text)
+    return path
+
+
+def experiments(out: Path) -> list[Experiment]:
     long_water = str(sample_configs_dir() / "water_long.yaml")
+    out_dir = Path(out)
     out: list[Experiment] = []
     for fluid in FLUIDS:
         out.append(Experiment("5.1-5.2", f"{fluid}/voxels_front_crawl",
@@ -57,6 +75,10 @@ def experiments() -> list[Experiment]:
             out.append(Experiment("5.6", f"{fluid}/breathing_{style}_100m",
                                   SweepSpec("breathing", style, patterns, 100.0, fluid,
                                             water=long_water)))
+    # the thesis' proposal (5.2): gains that follow the cycle, against figure 5.3's sweep
+    out.append(Experiment("5.3 (adaptive gains)", "surface/cycle_butterfly_adaptive_25m",
+                          SweepSpec("cycle", str(adaptive_style(out_dir)), CYCLES, 25.0,
+                                    "surface", voxels_per_axis=9, water=long_water)))
     return out
 
 
@@ -66,7 +88,7 @@ def run_thesis(out: Path, backend: str = "local", workers: int | None = None,
     """Every experiment into ``out``; with ``docs``, the page written there (its figures
     beside it, in ``<docs stem>/``)."""
     done = []
-    exps = experiments()
+    exps = experiments(out)
     for i, e in enumerate(exps):
         def step(stage, d, total, _i=i, _e=e):
             if progress is not None:
@@ -148,6 +170,21 @@ def write_docs(done: list[tuple[Experiment, SweepResult]], docs: Path) -> None:
     for style in CYCLE_STYLES:
         lines.append(f"![{style}, 25 m]({fig_dir.name}/cycle_{style}_25m_surface.png)")
     lines.append("")
+    # adaptive gains
+    plain = by["surface/cycle_butterfly_25m"][1]
+    adapt = by["surface/cycle_butterfly_adaptive_25m"][1]
+    lines += ["## Adaptive gains (the thesis' proposal, 5.2): butterfly, 25 m, surface law", "",
+              "Every servo's gains times (reference cycle / cycle), the reference being the "
+              "style's own cycle (docs/swimming.md, \"Adaptive gains\").", "",
+              "| cycle s | time s, fixed gains | time s, adaptive | servo work kJ, fixed | "
+              "servo work kJ, adaptive |", "|---|---|---|---|---|"]
+    for a, b in zip(plain.rows, adapt.rows, strict=True):
+        wa, wb = _f(a, "servo_work_j"), _f(b, "servo_work_j")
+        lines.append(f"| {a['value']} | {_fmt(_f(a, 'time_to_goal_s'))} | "
+                     f"{_fmt(_f(b, 'time_to_goal_s'))} | {_fmt(wa and wa / 1000, '.1f')} | "
+                     f"{_fmt(wb and wb / 1000, '.1f')} |")
+    lines += ["", f"Fastest: {_fmt(plain.summary.get('best_value'), 'g')} s with fixed gains, "
+                  f"{_fmt(adapt.summary.get('best_value'), 'g')} s with adaptive gains.", ""]
     # 5.6
     lines += ["## Breathing patterns over 100 m (figure 5.6)", "",
               "| style | pattern | time s (surface) | time s (thesis) |", "|---|---|---|---|"]

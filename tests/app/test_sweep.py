@@ -234,17 +234,18 @@ def test_a_sweep_in_the_long_water_swims_100_m(tmp_path):
                   tmp_path / "short")
 
 
-def test_the_thesis_set_covers_chapter_5_and_simulate_accepts_every_run():
+def test_the_thesis_set_covers_chapter_5_and_simulate_accepts_every_run(tmp_path):
     from app.experiments.sweep import check
     from app.experiments.thesis import experiments
 
-    exps = experiments()
-    assert {e.figure for e in exps} == {"5.1-5.2", "5.3", "5.4", "5.5", "5.6"}
+    exps = experiments(tmp_path)
+    assert {e.figure for e in exps} == {"5.1-5.2", "5.3", "5.4", "5.5", "5.6",
+                                        "5.3 (adaptive gains)"}
     assert {e.spec.fluid_model for e in exps} == {"surface", "thesis"}
     assert len({e.folder for e in exps}) == len(exps)
     for e in exps:
         check(e.spec)  # raises with the value simulate would refuse
-    cyc = [e.spec for e in exps if e.spec.kind == "cycle"]
+    cyc = [e.spec for e in exps if e.spec.kind == "cycle" and "adaptive" not in e.folder]
     assert {(s.style, s.distance_m) for s in cyc} == {
         (st, d) for st in ("butterfly", "front_crawl", "backstroke") for d in (25.0, 50.0)}
     assert all(s.voxels_per_axis == 9 for s in cyc)  # the thesis' resolution for these
