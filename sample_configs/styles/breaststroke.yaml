@@ -44,8 +44,9 @@
 # Measured at 25 m (surface drag, v = 8): (checkpoint: 0.69 m/s, knee 122, glide 15%, wrist 0.13 m; see the next commit)
 # What a coach will still see: (checkpoint)
 #
-# Cycle 1.1832 s (~51 strokes/min). gain_scale shoulder 0.369: a lower kp lowers the
-# stable PD's damping so the arms move faster (docs/swimming.md "Servo speed").
+# Cycle 1.1832 s (~51 strokes/min). gain_scale shoulder 0.369, knee 0.251: a lower kp
+# lowers the stable PD's damping so the arms and the knees move faster (docs/swimming.md "Servo
+# speed"); the quicker knee ends the kick early enough for the glide.
 # posed for the ball-joint shoulder (sim/ball.py): this style's body has one whatever
 # swimmer.yaml says (the hinge chain's Euler paths swim these key-poses differently)
 ball_joints: [shoulder]
@@ -53,7 +54,7 @@ orientation: prone
 cycle_duration_s: 1.1832
 alternate: false
 breathing: breaststroke_every_stroke
-gain_scale: {shoulder: 0.369}
+gain_scale: {shoulder: 0.369, knee: 0.251}
 # The comparison's phases (app/analysis, docs/analysis.md): each starts at a kinematic event of
 # the arms: the propulsive sweep (out and in, from the hands' most forward point) and the
 # recovery with the glide (from their most backward point; Seifert & Chollet 2005).
