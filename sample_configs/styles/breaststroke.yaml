@@ -33,7 +33,7 @@
 # with the palms in; the arm turns back to palms-down about its own axis as it reaches the
 # streamline (the hand does not move).
 # Tuned: hand-posed from the technique (forward kinematics and inverse kinematics of the wrist),
-# then CMA-ES (popsize 10, sigma 0.1-0.15 in normalised space, ~700 evaluations) over
+# then CMA-ES (popsize 10, sigma 0.1-0.15 in normalised space, ~1000 evaluations in four runs, the last with a knee gain) over
 # every key-pose's shoulder, elbow and wrist-pronation angles (within ~35 deg of the hand poses
 # and the joint limits), the legs' hip, knee and ankle angles, the shares, the cycle and the
 # shoulder gain; score = speed at 25 m minus penalties: the wrist higher than 0.12 m above the
@@ -41,20 +41,33 @@
 # (one entry, one hand passing the shoulder and one exit per cycle, in order; the arms together;
 # kicks down and up in turn), knee < 114, glide T1 outside 14-29%, labels more than 6% of a
 # cycle off; a swim that hit a wall, flipped or failed scored worst.
-# Measured at 25 m (surface drag, v = 8): (checkpoint: 0.69 m/s, knee 122, glide 15%, wrist 0.13 m; see the next commit)
-# What a coach will still see: (checkpoint)
+# Measured at 25 m (surface drag, v = 8): 0.84 m/s (the floor 0.67: 90% of the 0.74 before issue
+# 11), reached, roll 0; knee flexion at the end of the leg recovery 113 deg; glide (T1) 13% of
+# the cycle; 'outsweep' and 'kick' labels within 3.4% and 0.5% of a cycle of the limbs; the wrist
+# at most 0.12 m above the water after the first cycle (the hand 0.26 m), out of the water once a
+# cycle (one entry, one exit); tests/app/test_events.py passes.
+# What a coach will still see: the outsweep goes far wider than the shoulders (hands ~0.75 m
+# from the midline) and the catch sculls the hands forward-in before the insweep; the insweep
+# pulls the hands deep (0.54 m) and back past the shoulders, crossing under the chest; the
+# glide's arms slope down (hands ~0.3 m deep) rather than level; the hands break the surface in
+# front of the face and are shot forward just over it (the wrist up to 0.12 m, the fingertips
+# up to 0.26 m), not under it; the knee bends only 113 (published 135-140), and the glide is
+# at the short, elite end (13%). Some key-pose targets (leg_recovery, kick) are aim points the PD
+# never reaches: read the swum positions, not the targets. Speed 0.84 m/s is half an elite
+# breaststroker's (~1.7): with the flat-plate drag law the underwater recovery of the arms and
+# legs costs most of what the sweeps and the kick gain.
 #
-# Cycle 1.1832 s (~51 strokes/min). gain_scale shoulder 0.369, knee 0.251: a lower kp
+# Cycle 1.2881 s (~47 strokes/min). gain_scale shoulder 0.288, knee 0.367: a lower kp
 # lowers the stable PD's damping so the arms and the knees move faster (docs/swimming.md "Servo
 # speed"); the quicker knee ends the kick early enough for the glide.
 # posed for the ball-joint shoulder (sim/ball.py): this style's body has one whatever
 # swimmer.yaml says (the hinge chain's Euler paths swim these key-poses differently)
 ball_joints: [shoulder]
 orientation: prone
-cycle_duration_s: 1.1832
+cycle_duration_s: 1.2881
 alternate: false
 breathing: breaststroke_every_stroke
-gain_scale: {shoulder: 0.369, knee: 0.251}
+gain_scale: {shoulder: 0.288, knee: 0.367}
 # The comparison's phases (app/analysis, docs/analysis.md): each starts at a kinematic event of
 # the arms: the propulsive sweep (out and in, from the hands' most forward point) and the
 # recovery with the glide (from their most backward point; Seifert & Chollet 2005).
@@ -62,43 +75,49 @@ analysis_phases:
   - {name: pull, starts: sweep_start}
   - {name: recovery, starts: sweep_end}
 key_poses:
-  # outsweep: the arms sweep out and a little down from the streamline, palms pitched out-back
-  # (pronation), to just wider than the shoulders: upper arm (-0.05, 1.00, 0.03), wrist (-0.08,
-  # 0.58, -0.02) m from the shoulder; legs closed and pointed after the glide
+  # outsweep: from the streamline the arms sweep out, elbows nearly straight, palms pitched out-back
+  # (pronation): target upper arm (-0.04, 1.00, 0.03), forearm (-0.43, 0.87, -0.26), wrist (-0.13,
+  # 0.55, -0.06) m from the shoulder; swum: the hands reach ~0.7 m out from the shoulders, 0.1-0.2 m
+  # deep (wider than Maglischo's); legs closed and pointed after the glide
   - phase: outsweep
-    share: 0.0795
-    targets: {shoulder_flexion: -29.7, shoulder_abduction: 86.9, shoulder_rotation: 24.9, elbow_flexion: 14.5, wrist_pronation: 34.7, hip_abduction: 0, ankle_plantarflexion: 76.2}
-  # catch: elbows high but under the water, the elbow bends and the forearm turns down so the palm
-  # faces back: upper arm (0.82, 0.57, -0.02), forearm (-0.43, -0.56, -0.71), wrist (0.15, 0.03,
-  # -0.20) m from the shoulder
+    share: 0.0848
+    targets: {shoulder_flexion: -37, shoulder_abduction: 87.1, shoulder_rotation: 16.3, elbow_flexion: 29.1, wrist_pronation: 32.6, hip_abduction: 0, ankle_plantarflexion: 74.6}
+  # catch: the elbows bend and the forearms turn down and in, palms back, the upper arm near the
+  # surface: target upper arm (0.63, 0.73, 0.24), forearm (0.32, -0.50, -0.80), wrist (0.29, 0.10,
+  # -0.14) m from the shoulder; swum: elbows and hands stay under the water (hands ~0.1 m deep)
+  # while the hands scull forward-in
   - phase: catch
-    share: 0.1196
-    targets: {shoulder_flexion: -1.5, shoulder_abduction: 145.5, shoulder_rotation: -17.7, elbow_flexion: 130.8, wrist_pronation: 72.9, ankle_plantarflexion: 75}
-  # insweep: the hands sweep in and back under the chest, palms in-back, elbows squeezed in: upper
-  # arm (-0.91, 0.19, -0.37), forearm (0.20, -0.89, -0.41), wrist (-0.24, -0.18, -0.23) m from the
-  # shoulder; the breath
+    share: 0.1161
+    targets: {shoulder_flexion: 21.1, shoulder_abduction: 132.8, shoulder_rotation: -21.8, elbow_flexion: 111, wrist_pronation: 75, ankle_plantarflexion: 75}
+  # insweep: the hands sweep down, in and back under the chest, palms in-back: target upper arm
+  # (-0.90, 0.37, -0.22), forearm (0.13, -0.91, -0.40), wrist (-0.25, -0.13, -0.18) m from the
+  # shoulder; swum: the deepest hands 0.54 m down, then under the chest just behind the shoulders,
+  # crossing the midline; the breath
   - phase: insweep
-    share: 0.2521
-    targets: {shoulder_flexion: 22.4, shoulder_abduction: 10.7, shoulder_rotation: 62.5, elbow_flexion: 100.9, wrist_pronation: 83, ankle_plantarflexion: 75}
-  # recovery: hands together under the chin, up to the surface, palms in: upper arm (0.45, -0.56,
-  # -0.70), forearm (0.09, 0.40, 0.91), wrist (0.17, -0.07, 0.02) m from the shoulder; the legs
-  # start to draw up (heels towards the seat, knees apart)
+    share: 0.2501
+    targets: {shoulder_flexion: 13.9, shoulder_abduction: 21.7, shoulder_rotation: 63.2, elbow_flexion: 111.6, wrist_pronation: 83.6, ankle_plantarflexion: 75}
+  # recovery: the elbows squeeze in and the hands come up together under the chin to the surface,
+  # palms in: target upper arm (0.50, -0.55, -0.67), forearm (0.11, 0.44, 0.89), wrist (0.19, -0.06,
+  # 0.03) m from the shoulder; the legs start to draw up (heels towards the seat, knees apart)
   - phase: recovery
-    share: 0.2123
-    targets: {shoulder_flexion: 122.7, shoulder_abduction: -34, shoulder_rotation: 6.7, elbow_flexion: 145.2, wrist_pronation: -41.4, knee_flexion: 100.2, hip_flexion: 36.5, hip_abduction: 32.9, ankle_plantarflexion: 35.8}
-  # leg_recovery: the hands shoot forward at the surface, palms in: upper arm (0.01, 0.62, 0.79),
-  # wrist (0.00, 0.36, 0.46) m from the shoulder; the legs fully recovered: heels up, knees apart,
-  # hips turned out, ankles dorsiflexed so the soles face back
+    share: 0.2448
+    targets: {shoulder_flexion: 126.4, shoulder_abduction: -33.3, shoulder_rotation: -1, elbow_flexion: 142, wrist_pronation: -10, knee_flexion: 90.3, hip_flexion: 23.8, hip_abduction: 29.1, ankle_plantarflexion: 30.5}
+  # leg_recovery: a short aim point (the PD does not reach it) that lifts the hands as they start
+  # forward: target upper arm (-0.03, 0.37, 0.93), wrist (-0.01, 0.19, 0.56) m from the shoulder;
+  # swum: the wrists at the surface, the hands just over it; the legs fully recovered: heels up,
+  # knees apart, hips turned out
   - phase: leg_recovery
-    share: 0.0748
-    targets: {shoulder_flexion: 89.4, shoulder_abduction: 141.8, shoulder_rotation: -83.5, elbow_flexion: 0, wrist_pronation: 1.1, hip_flexion: 39.6, knee_flexion: 125.6, hip_abduction: 16.9, hip_rotation: -7.9, ankle_plantarflexion: 5.9}
-  # kick: the whip kick's drive (hips and knees extend, legs close, feet dorsiflexed) as the arms
-  # reach full extension: upper arm (0.78, 0.12, 0.62), wrist (0.46, 0.06, 0.36) m from the shoulder
+    share: 0.0574
+    targets: {shoulder_flexion: 91.9, shoulder_abduction: 158.2, shoulder_rotation: -83.2, elbow_flexion: 6.8, wrist_pronation: 6.6, hip_flexion: 46.4, knee_flexion: 119, hip_abduction: 14.8, hip_rotation: -20.2, ankle_plantarflexion: -2.2}
+  # kick: the whip kick's drive (hips and knees extend, legs close, feet dorsiflexed) as the hands
+  # shoot forward just over the surface: target upper arm (0.86, 0.18, 0.48), wrist (0.51, 0.11,
+  # 0.28) m from the shoulder (an aim point: the wrists rise to 0.12 m at most)
   - phase: kick
-    share: 0.1063
-    targets: {shoulder_flexion: 38.3, shoulder_abduction: 173.3, shoulder_rotation: -75.2, elbow_flexion: 2.3, wrist_pronation: -3.3, hip_flexion: 0, knee_flexion: 0, hip_abduction: -8, hip_rotation: 0, ankle_plantarflexion: -8.2}
-  # glide: streamline, palms down, legs together, feet pointed: upper arm (0.94, 0.08, -0.33), wrist
-  # (0.56, 0.05, -0.19) m from the shoulder
+    share: 0.0774
+    targets: {shoulder_flexion: 29.4, shoulder_abduction: 169.5, shoulder_rotation: -77.7, elbow_flexion: 0.2, wrist_pronation: -6.2, hip_flexion: 0, knee_flexion: 0, hip_abduction: -10.5, hip_rotation: 0, ankle_plantarflexion: 3.6}
+  # glide: streamline, palms down, legs together, feet pointed: target upper arm (0.91, 0.09,
+  # -0.41), wrist (0.54, 0.06, -0.24) m from the shoulder; swum: the arms slope down, the hands ~0.3
+  # m deep
   - phase: glide
-    share: 0.1554
-    targets: {shoulder_flexion: -19.3, shoulder_abduction: 175.5, shoulder_rotation: 22.4, elbow_flexion: 0, wrist_pronation: 0.8, ankle_plantarflexion: 85}
+    share: 0.1694
+    targets: {shoulder_flexion: -24.2, shoulder_abduction: 174.6, shoulder_rotation: 15.6, elbow_flexion: 0.3, wrist_pronation: -0.5, ankle_plantarflexion: 85}
