@@ -30,13 +30,13 @@
 # Here the arms keep the elbow-down twist of "arm forward by abduction" (abduction ~170) from the
 # glide through the outsweep and catch, so the short way between those poses stays in the water;
 # the recovery brings the hands in under the chin and up to the surface, and they shoot forward
-# with the palms in; the arm turns back to palms-down about its own axis as it reaches the
-# streamline (the hand does not move).
+# with the palms in; the arms turn back to the glide's palms-down twist as they reach forward.
 # Tuned: hand-posed from the technique (forward kinematics and inverse kinematics of the wrist),
-# then CMA-ES (popsize 10, sigma 0.1-0.15 in normalised space, ~1000 evaluations in four runs, the last with a knee gain) over
-# every key-pose's shoulder, elbow and wrist-pronation angles (within ~35 deg of the hand poses
-# and the joint limits), the legs' hip, knee and ankle angles, the shares, the cycle and the
-# shoulder gain; score = speed at 25 m minus penalties: the wrist higher than 0.12 m above the
+# then CMA-ES (popsize 10, sigma 0.08-0.15 in normalised space, ~850 evaluations in four runs,
+# each from the best of the one before) over every key-pose's shoulder, elbow and
+# wrist-pronation angles (within ~35 deg of the start poses and the joint limits), the legs'
+# hip, knee and ankle angles, the shares, the cycle, the shoulder gain and (last run) the knee
+# gain; score = speed at 25 m minus penalties: the wrist higher than 0.12 m above the
 # water after the first cycle, any failure of tests/app/test_events.py's checks on a 12 s swim
 # (one entry, one hand passing the shoulder and one exit per cycle, in order; the arms together;
 # kicks down and up in turn), knee < 114, glide T1 outside 14-29%, labels more than 6% of a
@@ -44,8 +44,8 @@
 # Measured at 25 m (surface drag, v = 8): 0.84 m/s (the floor 0.67: 90% of the 0.74 before issue
 # 11), reached, roll 0; knee flexion at the end of the leg recovery 113 deg; glide (T1) 13% of
 # the cycle; 'outsweep' and 'kick' labels within 3.4% and 0.5% of a cycle of the limbs; the wrist
-# at most 0.12 m above the water after the first cycle (the hand 0.26 m), out of the water once a
-# cycle (one entry, one exit); tests/app/test_events.py passes.
+# at most 0.12 m above the water after the first cycle (the hand keypoint 0.26 m), out of the
+# water once a cycle (one entry, one exit); tests/app/test_events.py passes.
 # What a coach will still see: the outsweep goes far wider than the shoulders (hands ~0.75 m
 # from the midline) and the catch sculls the hands forward-in before the insweep; the insweep
 # pulls the hands deep (0.54 m) and back past the shoulders, crossing under the chest; the
@@ -104,12 +104,13 @@ key_poses:
     targets: {shoulder_flexion: 126.4, shoulder_abduction: -33.3, shoulder_rotation: -1, elbow_flexion: 142, wrist_pronation: -10, knee_flexion: 90.3, hip_flexion: 23.8, hip_abduction: 29.1, ankle_plantarflexion: 30.5}
   # leg_recovery: a short aim point (the PD does not reach it) that lifts the hands as they start
   # forward: target upper arm (-0.03, 0.37, 0.93), wrist (-0.01, 0.19, 0.56) m from the shoulder;
-  # swum: the wrists at the surface, the hands just over it; the legs fully recovered: heels up,
-  # knees apart, hips turned out
+  # swum: the wrists at the surface, the hands just over it; the legs recovered: heels up (knee
+  # 113 measured), knees a little apart (hips abducted 15), hips turned out 20, ankles near neutral
   - phase: leg_recovery
     share: 0.0574
     targets: {shoulder_flexion: 91.9, shoulder_abduction: 158.2, shoulder_rotation: -83.2, elbow_flexion: 6.8, wrist_pronation: 6.6, hip_flexion: 46.4, knee_flexion: 119, hip_abduction: 14.8, hip_rotation: -20.2, ankle_plantarflexion: -2.2}
-  # kick: the whip kick's drive (hips and knees extend, legs close, feet dorsiflexed) as the hands
+  # kick: the kick's drive (hips and knees extend, the legs squeeze together: adduction 10, feet
+  # near neutral rather than dorsiflexed, no tibial rotation in this body for the whip) as the hands
   # shoot forward just over the surface: target upper arm (0.86, 0.18, 0.48), wrist (0.51, 0.11,
   # 0.28) m from the shoulder (an aim point: the wrists rise to 0.12 m at most)
   - phase: kick
