@@ -35,9 +35,8 @@ def test_style_swims_25_m(summaries, style):
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="issue 11: the butterfly re-posed on the ball shoulder "
-                   "varies its speed 18% in a cycle, less than the front crawl's 21% ("
-                   "published 45-50% against 15-20%): its arms recover "
-                   "without the body's deceleration a real fly has")
+                   "varies its speed 18% in a cycle, less than the front crawl's 21% "
+                   "(published 45-50% against 15-20%)")
 def test_speed_varies_less_in_crawl_and_backstroke(summaries):
     """Craig & Pendergast (1979): intra-cycle speed varies about 15-20% in crawl and
     backstroke, 45-50% in butterfly and breaststroke."""
