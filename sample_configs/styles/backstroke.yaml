@@ -32,26 +32,34 @@
 # Tuned (CMA-ES over the key-poses' angles within the joint ranges, shares, body_roll, waist
 # rotation, the legs' clock, the cycle and the shoulder gain, from a hand-posed start; score =
 # speed with penalties from app/analysis/kinematics.py: roll, labels, arm phases, elbow, knee,
-# kicks, speed cv, line-holding) on 15 and 25 m swims; measured at 25 m (surface drag, v = 8,
-# 610/710 kg/m^3 torso): 1.57 m/s (1.33 before), reached;
-#   shoulder roll +45 / -47 (hips +36 / -26); labels entry +1% (largest 2%), exit 0% (3%) of a
-#   cycle; the four arm phases found every cycle; elbow included angle 135 at the deepest hand
-#   (132 at its least under water); 6 kicks a cycle, knee 3 to 30 degrees; speed cv 0.15.
-# What a coach will still see: the elbow bends only to about 130-135 degrees
-#   included (Maglischo: about 90-100 at mid-pull) and the forearm points down, the hand below
-#   the elbow, rather than the hand sweeping up near the surface; the push ends deep under the
-#   hips; the recovery is short (about a fifth of the cycle) and the arm leaves the water across
-#   the thigh; the knee bends 30 at most; the body floats with ~19% above water, head up ~12 deg.
+# kicks, speed cv, line-holding, and on 25 m how many of test_steering.py's five edited styles
+# still reach: 4 of 5, the hips +30 one misses) on 15 and 25 m swims; measured at 25 m
+# (surface drag, v = 8, 610/710 kg/m^3 torso): 1.59 m/s (1.33 before), reached;
+#   shoulder roll +38 / -39 (hips +30 / -19); key-pose labels entry 0% (largest 1%), exit +1% (2%)
+#   of a cycle; the four arm phases found in every cycle (entry 4 / pull 31 / push 50 /
+#   recovery 15 %); elbow included angle 133 at the deepest hand (132 at its least under
+#   water); 6 kicks a cycle, knee 0 to 30 degrees; speed cv 0.16; steering 25 and 45 m within
+#   0.25 m of the line.
+# What a coach will still see: the elbow bends only to about 130
+#   degrees included (Maglischo: flexed about 90-100 at mid-pull) and the forearm points down,
+#   the hand below the elbow, where a swimmer sweeps the hand up near the surface with the elbow
+#   down; the push ends deep under the hips; the recovery is quick (about 15% of the cycle
+#   against about a third) and the hand leaves the water in under the thigh; the shoulders roll
+#   about 38 each way (published 48-52); the knee bends 30 at most (its target 55 is not reached
+#   in the time); the body floats with ~19% above water, head up ~9 degrees.
+# Tried and dropped: bent-elbow pulls with the forearm up (hand near the surface) swam
+# backwards or at 0.2-0.5 m/s in this drag law (the hand left the water); knees bent 35 on both
+# beats cost 0.4 m/s.
 #
-# gain_scale shoulder ~0.3 (docs/swimming.md "Servo speed"): a lower kp lowers the stable PD's
-# damping and lets the arm turn faster. Cycle ~1.12 s: ~53 strokes/min (elite 200 m about 50-55).
+# gain_scale shoulder ~0.31 (docs/swimming.md "Servo speed"): a lower kp lowers the stable PD's
+# damping and lets the arm turn faster. Cycle 1.12 s: ~54 strokes/min (elite 200 m about 50-55).
 # Breathing: backstroke_every_2nd.
 ball_joints: [shoulder]
 orientation: supine
-cycle_duration_s: 1.1247
+cycle_duration_s: 1.121
 alternate: true
 breathing: backstroke_every_2nd
-gain_scale: {shoulder: 0.325}
+gain_scale: {shoulder: 0.314}
 # The comparison's phases (app/analysis, docs/analysis.md): each starts at a kinematic event of
 # the arm; the four arm phases of Chollet, Seifert & Carter (2008): entry and catch, pull, push,
 # recovery, as in front crawl.
@@ -61,66 +69,86 @@ analysis_phases:
   - {name: push, starts: under_shoulder}
   - {name: recovery, starts: exit}
 key_poses:
-  # recovery: the arm straight, reaching overhead in the air toward the entry
+  # recovery, its end: the arm straight overhead in the air, just wide of the head (upper arm
+  # (0, 0.36, 0.93)), the little finger leading (pronation -50): reaching for the entry; the
+  # body rolled to this side (left up)
   - phase: recovery
-    share: 0.051
-    body_roll: 32.9
-    targets: {l_shoulder_flexion: 180, l_shoulder_abduction: 23, l_shoulder_rotation: -31.9, l_elbow_flexion: 10.5,
-              l_wrist_pronation: -57.1, waist_rotation: 9.4}
-  # entry: hand in just outside the shoulder, the arm sinking to the catch (target held
-  # into the catch below)
+    share: 0.0704
+    body_roll: 26.7
+    targets: {l_shoulder_flexion: 180, l_shoulder_abduction: 21.1, l_shoulder_rotation: -25.8, l_elbow_flexion: 10.5,
+              l_wrist_pronation: -49.7, waist_rotation: 17.9}
+  # recovery, the last moment in the air: the arm turns toward the catch's pose (its targets from
+  # here on) before the hand is in
+  - phase: recovery
+    share: 0.0236
+    body_roll: -18.8
+    targets: {l_shoulder_flexion: 163.9, l_shoulder_abduction: 14.9, l_shoulder_rotation: -34.1, l_elbow_flexion: 43.8,
+              l_wrist_pronation: -62.2, waist_rotation: 40}
+  # entry: the hand goes in just outside the shoulder and sinks: the first downsweep to the
+  # catch; the upper arm still overhead (0.27, 0.26, 0.93), the elbow bending (44) with humeral
+  # rotation -34 so that the forearm points down and out (-0.38, 0.56, 0.73); the trunk rolls
+  # toward this arm (waist rotation 40, body_roll -19)
   - phase: entry
-    share: 0.08
-    body_roll: -8.8
-    targets: {l_shoulder_flexion: 161.7, l_shoulder_abduction: 15.3, l_shoulder_rotation: -32.5, l_elbow_flexion: 42.5,
-              l_wrist_pronation: -66.6, waist_rotation: 39.8}
-  # catch (first downsweep): the arm overhead, elbow bending, forearm down and out: the hand
-  # sinks deep; the body rolls toward this arm
+    share: 0.2
+    body_roll: -18.8
+    targets: {l_shoulder_flexion: 163.9, l_shoulder_abduction: 14.9, l_shoulder_rotation: -34.1, l_elbow_flexion: 43.8,
+              l_wrist_pronation: -62.2, waist_rotation: 40}
+  # catch: the same targets held, the hand at its deepest reach ahead of the shoulder
   - phase: catch
-    share: 0.2019
-    body_roll: -8.8
-    targets: {l_shoulder_flexion: 161.7, l_shoulder_abduction: 15.3, l_shoulder_rotation: -32.5, l_elbow_flexion: 42.5,
-              l_wrist_pronation: -66.6, waist_rotation: 39.8}
-  # pull (upsweep): the upper arm out to the side and down, elbow bent, the hand sweeping
-  # back toward the feet
+    share: 0.0607
+    body_roll: -18.8
+    targets: {l_shoulder_flexion: 163.9, l_shoulder_abduction: 14.9, l_shoulder_rotation: -34.1, l_elbow_flexion: 43.8,
+              l_wrist_pronation: -62.2, waist_rotation: 40}
+  # pull (upsweep and the sweep back): the upper arm out to the side and down (-0.41, 0.82,
+  # -0.40), the elbow bent 64 with the forearm down and back (-0.75, -0.16, -0.64): the hand
+  # sweeps back past the shoulder, palm toward the feet
   - phase: pull
-    share: 0.0879
-    body_roll: -12.5
-    targets: {l_shoulder_flexion: 133.8, l_shoulder_abduction: 132.1, l_shoulder_rotation: -84, l_elbow_flexion: 66.8,
-              l_wrist_pronation: 56.3, waist_rotation: 15.3}
-  # push (second downsweep): the arm straightening back and down past the hip
+    share: 0.0919
+    body_roll: -3.4
+    targets: {l_shoulder_flexion: 134.4, l_shoulder_abduction: 125.2, l_shoulder_rotation: -85.4, l_elbow_flexion: 64,
+              l_wrist_pronation: 55, waist_rotation: 11.5}
+  # push (second downsweep): the arm straightening (elbow 1) back and down past the hip
+  # (-0.58, 0.18, -0.80); the body rolls the other way (body_roll +53) as the other arm catches
   - phase: push
-    share: 0.3613
-    body_roll: 54.8
-    targets: {l_shoulder_flexion: -39.5, l_shoulder_abduction: 4.8, l_shoulder_rotation: 64.7, l_elbow_flexion: 3.3,
-              l_wrist_pronation: -38.5, waist_rotation: -30.9}
-  # push, its end: the arm straight at the thigh, the hand rising toward the surface (the exit's
-  # targets; labelled push until the hand leaves the water)
+    share: 0.372
+    body_roll: 53.4
+    targets: {l_shoulder_flexion: -36, l_shoulder_abduction: 10.2, l_shoulder_rotation: 69.9, l_elbow_flexion: 1.2,
+              l_wrist_pronation: -49, waist_rotation: -31}
+  # push, its end: the arm at the thigh, rising toward the surface (the exit's targets: upper
+  # arm (0.20, -0.32, -0.92), in under the thigh); labelled push until the hand leaves the water
   - phase: push
-    share: 0.078
-    body_roll: -17.7
-    targets: {l_shoulder_flexion: 9.3, l_shoulder_abduction: -16.1, l_shoulder_rotation: 41.7, l_elbow_flexion: 0,
-              l_wrist_pronation: -36.3, waist_rotation: 6.1}
-  # exit (release): the hand rises out of the water at the thigh
+    share: 0.1
+    body_roll: -28.1
+    targets: {l_shoulder_flexion: 12.4, l_shoulder_abduction: -18.8, l_shoulder_rotation: 38.7, l_elbow_flexion: 0.6,
+              l_wrist_pronation: -53, waist_rotation: 0.3}
+  # exit (release): the hand comes out of the water at the thigh, thumb first
   - phase: exit
-    share: 0.0291
-    body_roll: -17.7
-    targets: {l_shoulder_flexion: 9.3, l_shoulder_abduction: -16.1, l_shoulder_rotation: 41.7, l_elbow_flexion: 0,
-              l_wrist_pronation: -36.3, waist_rotation: 6.1}
-  # recovery: the straight arm swings up over the shoulder toward the sky
+    share: 0.0201
+    body_roll: -28.1
+    targets: {l_shoulder_flexion: 12.4, l_shoulder_abduction: -18.8, l_shoulder_rotation: 38.7, l_elbow_flexion: 0.6,
+              l_wrist_pronation: -53, waist_rotation: 0.3}
+  # exit, continued: the straight arm starts up out of the water (the recovery's targets from here)
+  - phase: exit
+    share: 0.0307
+    body_roll: -25.2
+    targets: {l_shoulder_flexion: 67.1, l_shoulder_abduction: 23.4, l_shoulder_rotation: 31.7, l_elbow_flexion: 1,
+              l_wrist_pronation: -4, waist_rotation: 36.3}
+  # recovery: the straight arm swings up over the shoulder toward the sky (0.85, 0.40, -0.36)
   - phase: recovery
-    share: 0.1108
-    body_roll: -22.3
-    targets: {l_shoulder_flexion: 62.3, l_shoulder_abduction: 24.9, l_shoulder_rotation: 19.5, l_elbow_flexion: 2.4,
-              l_wrist_pronation: -16.6, waist_rotation: 33.1}
+    share: 0.0306
+    body_roll: -25.2
+    targets: {l_shoulder_flexion: 67.1, l_shoulder_abduction: 23.4, l_shoulder_rotation: 31.7, l_elbow_flexion: 1,
+              l_wrist_pronation: -4, waist_rotation: 36.3}
 legs:
   per_cycle: 3
   key_poses:
-    # downbeat: the hip extends (the leg sinks) with the knee bending, the foot pointed
+    # downbeat: the hip extends (-19, the leg sinks) with the knee bending (target 55, reached
+    # about 30), the foot pointed
     - phase: downbeat
-      share: 0.4167
-      targets: {l_hip_flexion: -20.9, l_knee_flexion: 57.5, l_ankle_plantarflexion: 67.2}
-    # upbeat: the hip flexes and the knee straightens: the leg kicks up toward the surface
+      share: 0.4617
+      targets: {l_hip_flexion: -18.8, l_knee_flexion: 55.4, l_ankle_plantarflexion: 67}
+    # upbeat: the hip flexes (16) and the knee straightens: the leg kicks up toward the surface;
+    # three of each leg per arm cycle, the legs in opposition (legs: per_cycle 3)
     - phase: upbeat
-      share: 0.5833
-      targets: {l_hip_flexion: 17.4, l_knee_flexion: 4.2, l_ankle_plantarflexion: 67.2}
+      share: 0.5383
+      targets: {l_hip_flexion: 16.1, l_knee_flexion: 1.3, l_ankle_plantarflexion: 67}
