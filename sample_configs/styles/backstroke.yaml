@@ -75,14 +75,16 @@ key_poses:
   - phase: recovery
     share: 0.0704
     body_roll: 26.7
-    targets: {l_shoulder_flexion: 180, l_shoulder_abduction: 21.1, l_shoulder_rotation: -25.8, l_elbow_flexion: 10.5,
+    targets: {l_shoulder_flexion: 180, l_shoulder_abduction: 21.1,
+              l_shoulder_rotation: -25.8, l_elbow_flexion: 10.5,
               l_wrist_pronation: -49.7, waist_rotation: 17.9}
   # recovery, the last moment in the air: the arm turns toward the catch's pose (its targets from
   # here on) before the hand is in
   - phase: recovery
     share: 0.0236
     body_roll: -18.8
-    targets: {l_shoulder_flexion: 163.9, l_shoulder_abduction: 14.9, l_shoulder_rotation: -34.1, l_elbow_flexion: 43.8,
+    targets: {l_shoulder_flexion: 163.9, l_shoulder_abduction: 14.9,
+              l_shoulder_rotation: -34.1, l_elbow_flexion: 43.8,
               l_wrist_pronation: -62.2, waist_rotation: 40}
   # entry: the hand goes in just outside the shoulder and sinks: the first downsweep to the
   # catch; the upper arm still overhead (0.27, 0.26, 0.93), the elbow bending (44) with humeral
@@ -91,13 +93,15 @@ key_poses:
   - phase: entry
     share: 0.2
     body_roll: -18.8
-    targets: {l_shoulder_flexion: 163.9, l_shoulder_abduction: 14.9, l_shoulder_rotation: -34.1, l_elbow_flexion: 43.8,
+    targets: {l_shoulder_flexion: 163.9, l_shoulder_abduction: 14.9,
+              l_shoulder_rotation: -34.1, l_elbow_flexion: 43.8,
               l_wrist_pronation: -62.2, waist_rotation: 40}
   # catch: the same targets held, the hand at its deepest reach ahead of the shoulder
   - phase: catch
     share: 0.0607
     body_roll: -18.8
-    targets: {l_shoulder_flexion: 163.9, l_shoulder_abduction: 14.9, l_shoulder_rotation: -34.1, l_elbow_flexion: 43.8,
+    targets: {l_shoulder_flexion: 163.9, l_shoulder_abduction: 14.9,
+              l_shoulder_rotation: -34.1, l_elbow_flexion: 43.8,
               l_wrist_pronation: -62.2, waist_rotation: 40}
   # pull (upsweep and the sweep back): the upper arm out to the side and down (-0.41, 0.82,
   # -0.40), the elbow bent 64 with the forearm down and back (-0.75, -0.16, -0.64): the hand
@@ -105,39 +109,45 @@ key_poses:
   - phase: pull
     share: 0.0919
     body_roll: -3.4
-    targets: {l_shoulder_flexion: 134.4, l_shoulder_abduction: 125.2, l_shoulder_rotation: -85.4, l_elbow_flexion: 64,
+    targets: {l_shoulder_flexion: 134.4, l_shoulder_abduction: 125.2,
+              l_shoulder_rotation: -85.4, l_elbow_flexion: 64,
               l_wrist_pronation: 55, waist_rotation: 11.5}
   # push (second downsweep): the arm straightening (elbow 1) back and down past the hip
   # (-0.58, 0.18, -0.80); the body rolls the other way (body_roll +53) as the other arm catches
   - phase: push
     share: 0.372
     body_roll: 53.4
-    targets: {l_shoulder_flexion: -36, l_shoulder_abduction: 10.2, l_shoulder_rotation: 69.9, l_elbow_flexion: 1.2,
+    targets: {l_shoulder_flexion: -36, l_shoulder_abduction: 10.2,
+              l_shoulder_rotation: 69.9, l_elbow_flexion: 1.2,
               l_wrist_pronation: -49, waist_rotation: -31}
   # push, its end: the arm at the thigh, rising toward the surface (the exit's targets: upper
   # arm (0.20, -0.32, -0.92), in under the thigh); labelled push until the hand leaves the water
   - phase: push
     share: 0.1
     body_roll: -28.1
-    targets: {l_shoulder_flexion: 12.4, l_shoulder_abduction: -18.8, l_shoulder_rotation: 38.7, l_elbow_flexion: 0.6,
+    targets: {l_shoulder_flexion: 12.4, l_shoulder_abduction: -18.8,
+              l_shoulder_rotation: 38.7, l_elbow_flexion: 0.6,
               l_wrist_pronation: -53, waist_rotation: 0.3}
   # exit (release): the hand comes out of the water at the thigh, thumb first
   - phase: exit
     share: 0.0201
     body_roll: -28.1
-    targets: {l_shoulder_flexion: 12.4, l_shoulder_abduction: -18.8, l_shoulder_rotation: 38.7, l_elbow_flexion: 0.6,
+    targets: {l_shoulder_flexion: 12.4, l_shoulder_abduction: -18.8,
+              l_shoulder_rotation: 38.7, l_elbow_flexion: 0.6,
               l_wrist_pronation: -53, waist_rotation: 0.3}
   # exit, continued: the straight arm starts up out of the water (the recovery's targets from here)
   - phase: exit
     share: 0.0307
     body_roll: -25.2
-    targets: {l_shoulder_flexion: 67.1, l_shoulder_abduction: 23.4, l_shoulder_rotation: 31.7, l_elbow_flexion: 1,
+    targets: {l_shoulder_flexion: 67.1, l_shoulder_abduction: 23.4,
+              l_shoulder_rotation: 31.7, l_elbow_flexion: 1,
               l_wrist_pronation: -4, waist_rotation: 36.3}
   # recovery: the straight arm swings up over the shoulder toward the sky (0.85, 0.40, -0.36)
   - phase: recovery
     share: 0.0306
     body_roll: -25.2
-    targets: {l_shoulder_flexion: 67.1, l_shoulder_abduction: 23.4, l_shoulder_rotation: 31.7, l_elbow_flexion: 1,
+    targets: {l_shoulder_flexion: 67.1, l_shoulder_abduction: 23.4,
+              l_shoulder_rotation: 31.7, l_elbow_flexion: 1,
               l_wrist_pronation: -4, waist_rotation: 36.3}
 legs:
   per_cycle: 3
