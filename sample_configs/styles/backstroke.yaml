@@ -34,18 +34,19 @@
 # speed with penalties from app/analysis/kinematics.py: roll, labels, arm phases, elbow, knee,
 # kicks, speed cv, line-holding, and on 25 m how many of test_steering.py's five edited styles
 # still reach: 4 of 5, the hips +30 one misses) on 15 and 25 m swims; measured at 25 m
-# (surface drag, v = 8, 610/710 kg/m^3 torso): 1.59 m/s (1.33 before), reached;
-#   shoulder roll +38 / -39 (hips +30 / -19); key-pose labels entry 0% (largest 1%), exit +1% (2%)
-#   of a cycle; the four arm phases found in every cycle (entry 4 / pull 31 / push 50 /
-#   recovery 15 %); elbow included angle 133 at the deepest hand (132 at its least under
-#   water); 6 kicks a cycle, knee 0 to 30 degrees; speed cv 0.16; steering 25 and 45 m within
-#   0.25 m of the line.
+# (surface drag, v = 8, 610/710 kg/m^3 torso): 1.57 m/s (1.33 before), reached;
+#   shoulder roll +37 / -39 (hips +31 / -21); key-pose labels entry 0% (largest 1%), exit +1%
+#   (1%) of a cycle; the four arm phases found in every cycle (entry 5 / pull 31 / push 49 /
+#   recovery 16 %), at the default cycle and at 1.4 s; elbow included angle 132 at the deepest
+#   hand (131 at its least under water); 6 kicks a cycle, knee 0 to 31 degrees; speed cv 0.15;
+#   steering 25 and 45 m within 0.2 m of the line. The exit and recovery flexions (22, 72) were
+#   raised by hand after the search so that the hand clears the water at a 1.4 s cycle too.
 # What a coach will still see: the elbow bends only to about 130
 #   degrees included (Maglischo: flexed about 90-100 at mid-pull) and the forearm points down,
 #   the hand below the elbow, where a swimmer sweeps the hand up near the surface with the elbow
-#   down; the push ends deep under the hips; the recovery is quick (about 15% of the cycle
-#   against about a third) and the hand leaves the water in under the thigh; the shoulders roll
-#   about 38 each way (published 48-52); the knee bends 30 at most (its target 55 is not reached
+#   down; the push ends deep under the hips; the recovery is quick (about 16% of the cycle
+#   against about a third) and the hand leaves the water over the thigh; the shoulders roll
+#   about 37-39 each way (published 48-52); the knee bends 30 at most (its target 55 is not reached
 #   in the time); the body floats with ~19% above water, head up ~9 degrees.
 # Tried and dropped: bent-elbow pulls with the forearm up (hand near the surface) swam
 # backwards or at 0.2-0.5 m/s in this drag law (the hand left the water); knees bent 35 on both
@@ -121,32 +122,32 @@ key_poses:
               l_shoulder_rotation: 69.9, l_elbow_flexion: 1.2,
               l_wrist_pronation: -49, waist_rotation: -31}
   # push, its end: the arm at the thigh, rising toward the surface (the exit's targets: upper
-  # arm (0.20, -0.32, -0.92), in under the thigh); labelled push until the hand leaves the water
+  # arm (0.35, -0.32, -0.88), in over the thigh); labelled push until the hand leaves the water
   - phase: push
     share: 0.1
     body_roll: -28.1
-    targets: {l_shoulder_flexion: 12.4, l_shoulder_abduction: -18.8,
+    targets: {l_shoulder_flexion: 22, l_shoulder_abduction: -18.8,
               l_shoulder_rotation: 38.7, l_elbow_flexion: 0.6,
               l_wrist_pronation: -53, waist_rotation: 0.3}
   # exit (release): the hand comes out of the water at the thigh, thumb first
   - phase: exit
     share: 0.0201
     body_roll: -28.1
-    targets: {l_shoulder_flexion: 12.4, l_shoulder_abduction: -18.8,
+    targets: {l_shoulder_flexion: 22, l_shoulder_abduction: -18.8,
               l_shoulder_rotation: 38.7, l_elbow_flexion: 0.6,
               l_wrist_pronation: -53, waist_rotation: 0.3}
   # exit, continued: the straight arm starts up out of the water (the recovery's targets from here)
   - phase: exit
     share: 0.0307
     body_roll: -25.2
-    targets: {l_shoulder_flexion: 67.1, l_shoulder_abduction: 23.4,
+    targets: {l_shoulder_flexion: 72, l_shoulder_abduction: 23.4,
               l_shoulder_rotation: 31.7, l_elbow_flexion: 1,
               l_wrist_pronation: -4, waist_rotation: 36.3}
-  # recovery: the straight arm swings up over the shoulder toward the sky (0.85, 0.40, -0.36)
+  # recovery: the straight arm swings up over the shoulder toward the sky (0.87, 0.40, -0.28)
   - phase: recovery
     share: 0.0306
     body_roll: -25.2
-    targets: {l_shoulder_flexion: 67.1, l_shoulder_abduction: 23.4,
+    targets: {l_shoulder_flexion: 72, l_shoulder_abduction: 23.4,
               l_shoulder_rotation: 31.7, l_elbow_flexion: 1,
               l_wrist_pronation: -4, waist_rotation: 36.3}
 legs:
