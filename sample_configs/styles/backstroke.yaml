@@ -47,7 +47,7 @@
 #   down; the push ends deep under the hips; the recovery is quick (about 16% of the cycle
 #   against about a third) and the hand leaves the water over the thigh; the shoulders roll
 #   about 37-39 each way (published 48-52); the knee bends 30 at most (its target 55 is not reached
-#   in the time); the body floats with ~19% above water, head up ~9 degrees.
+#   in the time); the body floats with ~19% above water, head up ~10 degrees.
 # Tried and dropped: bent-elbow pulls with the forearm up (hand near the surface) swam
 # backwards or at 0.2-0.5 m/s in this drag law (the hand left the water); knees bent 35 on both
 # beats cost 0.4 m/s.
