@@ -206,8 +206,7 @@ def test_crawl_index_of_coordination_between_minus_20_and_0(swims):
 @pytest.mark.parametrize(("style", "event"), [
     pytest.param("front_crawl", "entry", marks=NOT_YET),
     pytest.param("front_crawl", "exit", marks=NOT_YET),
-    pytest.param("backstroke", "entry", marks=NOT_YET),
-    pytest.param("backstroke", "exit", marks=NOT_YET),
+    ("backstroke", "entry"), ("backstroke", "exit"),
     ("butterfly", "entry"), ("butterfly", "exit"),
     ("breaststroke", "sweep_start"), ("breaststroke", "kick")])
 def test_key_pose_labels_agree_with_the_limbs(swims, style, event):
