@@ -273,3 +273,36 @@ def test_speed_at_least_90_percent_of_before(swims, style):
     speed = swims[style][0].metadata["summary"]["mean_speed_mps"]
     print(f"\n{style}: {speed:.2f} m/s (before issue 11: {SPEED_BEFORE[style]})")
     assert speed >= 0.9 * SPEED_BEFORE[style]
+
+
+# -- the re-posed crawl, not shipped yet ------------------------------------------------------
+
+
+@pytest.mark.slow
+def test_the_candidate_crawl_meets_the_crawl_targets_but_the_incline():
+    """sample_configs/styles/candidates/front_crawl.yaml (docs/swimming.md: kept until the
+    comparison copes with its roll): the crawl targets above, measured the same way."""
+    from common.paths import sample_configs_dir
+    from sim import SwimConfig, simulate
+
+    path = sample_configs_dir() / "styles" / "candidates" / "front_crawl.yaml"
+    tr = simulate(SwimConfig(style=str(path), distance_m=25.0))
+    s = tr.metadata["summary"]
+    assert s["reached_target"] and s["mean_speed_mps"] >= 0.9 * SPEED_BEFORE["front_crawl"]
+    fig = km.measure_all(tr)
+    assert not {"elbow_at_deepest", "recovery", "shoulder_roll", "hip_roll", "kicks_per_cycle",
+                "arm_phases", "index_of_coordination", "label_entry", "label_exit"} & set(
+        fig.errors), fig.errors
+    m = fig.measures
+    assert 90.0 <= m["elbow_at_deepest"].median <= 130.0
+    assert m["recovery"].elbow_above_hand.median >= 70.0
+    assert m["recovery"].hand_off_midline.median <= 0.6
+    sh, hp = m["shoulder_roll"], m["hip_roll"]
+    assert 40.0 <= sh.left_deg <= 60.0 and -60.0 <= sh.right_deg <= -40.0
+    assert sh.left_deg > hp.left_deg and sh.right_deg < hp.right_deg
+    assert min(m["kicks_per_cycle"].values) == max(m["kicks_per_cycle"].values) == 6
+    for got, want in zip(m["arm_phases"].mean_pct, (35.0, 22.0, 14.0, 28.0), strict=True):
+        assert abs(got - want) <= 10.0
+    assert -20.0 <= m["index_of_coordination"].mean <= 0.0
+    assert m["label_entry"].max_abs <= 0.08 and m["label_exit"].max_abs <= 0.08
+    assert m["trunk_incline"].mean > 8.0  # not yet: floats head up (NOT_YET above)
