@@ -31,6 +31,8 @@ BREATHING = {"butterfly": ("off", "butterfly_every_stroke", "butterfly_every_2nd
              "backstroke": ("off", "backstroke_every_2nd", "backstroke_every_3rd"),
              "breaststroke": ("off", "breaststroke_every_stroke")}
 FLUIDS = ("surface", "thesis")
+# docs/experiments.md: what follows this line is written by hand and kept when the tables are
+HAND_WRITTEN = "<!-- written by hand below: sweep thesis --docs keeps it -->"
 
 
 @dataclass(frozen=True)
@@ -194,7 +196,12 @@ def write_docs(done: list[tuple[Experiment, SweepResult]], docs: Path) -> None:
                      for f in FLUIDS]
             lines.append(f"| {style} | {p} | {cells[0]} | {cells[1]} |")
     lines.append("")
-    atomic_write_text(docs, "\n".join(lines) + "\n")
+    text = "\n".join(lines) + "\n"
+    if docs.exists():  # the discussion written by hand below the marker is kept
+        old = docs.read_text()
+        if HAND_WRITTEN in old:
+            text += "\n" + HAND_WRITTEN + old.split(HAND_WRITTEN, 1)[1]
+    atomic_write_text(docs, text)
 
 
 def _copy(src: Path, dst: Path) -> None:
