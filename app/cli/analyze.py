@@ -14,10 +14,11 @@ from app.pipeline.analyze import SUMMARY_KEYS
 
 
 def analyze(
-    video: Annotated[Path, typer.Argument(help="The swimmer's video.")],
     style: Annotated[str, typer.Option("--style", help="The stroke: a style name "
                                        "(sample_configs/styles/) or a style YAML file.")],
     out: Annotated[Path, typer.Option("--out", help="Folder for the report and videos.")],
+    video: Annotated[Path | None, typer.Argument(
+        help="The swimmer's video (or --batch DIR for a folder of them).")] = None,
     model: Annotated[Path | None, typer.Option(
         "--model", help="The ONNX pose model to track the video with.")] = None,
     tracks: Annotated[Path | None, typer.Option(
@@ -37,10 +38,33 @@ def analyze(
                          "[default: the swimmer config's, 1.93].")] = None,
     no_videos: Annotated[bool, typer.Option(
         "--no-videos", help="Skip the reference, side-by-side and overlay videos.")] = False,
+    batch: Annotated[Path | None, typer.Option(
+        "--batch", help="Analyse every video of this folder instead, each into --out/<video "
+                        "name>/, with --out/batch.csv; resumable.")] = None,
+    backend: Annotated[str, typer.Option(
+        "--backend", help="With --batch: local (processes here) or ray.")] = "local",
+    workers: Annotated[int | None, typer.Option(
+        "--workers", help="With --batch: analyses at once [default: one per core].")] = None,
+    address: Annotated[str | None, typer.Option(
+        "--address", help="With --batch --backend ray: the Ray cluster to join.")] = None,
     as_json: JsonOpt = False,
 ) -> None:
     """Compare a swimmer's footage with the reference, stroke phase by stroke phase."""
     from app.pipeline.analyze import analyze as run
+    from common.errors import StrokelabError
+
+    if (video is None) == (batch is None):
+        raise StrokelabError("give the video, or --batch DIR for a folder of videos, one of "
+                             "them")
+    if batch is not None:
+        if tracks is not None or reference is not None:
+            raise StrokelabError("--tracks and --reference are one video's; leave them out "
+                                 "with --batch")
+        return _batch(batch, style, out, dict(
+            model=model, camera=camera, camera_name=camera_name, height_m=height, card=card,
+            videos=not no_videos), backend, workers, address, as_json)
+    if (backend, workers, address) != ("local", None, None):
+        raise StrokelabError("--backend, --workers and --address: only with --batch")
 
     rep = with_progress(f"analysing {video.name}", lambda progress: run(
         video, style, out, model=model, tracks=tracks, camera=camera,
@@ -67,3 +91,22 @@ def _lines(s, rep) -> str:
     lines += [f"  warning: {w}" for w in s["warnings"]]
     lines.append(f"report: {s['report_html']}")
     return "\n".join(lines)
+
+
+def _batch(folder, style, out, options, backend, workers, address, as_json) -> None:
+    import json
+
+    from app.experiments.batch import analyze_batch
+
+    rows = with_progress(f"analysing {folder}", lambda progress: analyze_batch(
+        folder, style, out, options, backend, workers, address, progress), quiet=as_json)
+    if as_json:
+        typer.echo(json.dumps({"batch_csv": str(out / "batch.csv"), "videos": rows}))
+        return
+    ok = sum(r["status"] == "ok" for r in rows)
+    lines = [f"{ok} of {len(rows)} videos analysed; {out / 'batch.csv'}"]
+    for r in rows:
+        lines.append(f"  {r['video']}: " + (f"{r['faults']} faults" + (
+            f", largest: {r['top_fault']}" if r["top_fault"] else "") if r["status"] == "ok"
+            else f"{r['status']}: {r['error']}"))
+    typer.echo("\n".join(lines))

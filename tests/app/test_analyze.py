@@ -7,6 +7,7 @@ swimmer must be clean; cycles and stroke rate must match the simulation's."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -345,3 +346,37 @@ def test_phase_shares_of_the_cycle_for_symmetry():
     cut = PhaseCut(plan, np.array([[0.0, 0.3, 0.6], [1.0, 1.2, 1.7], [2.0, np.nan, 2.6]]),
                    np.array([1.0, 2.0, 3.0]))
     np.testing.assert_allclose(cut.phase_shares(), [0.25, 0.4, (0.4 + 0.3 + 0.4) / 3])
+
+
+@pytest.mark.slow
+def test_a_batch_analyses_every_video_of_a_folder_in_parallel(elbow_fault, tmp_path):
+    """``analyze --batch``: two copies of the footage and a broken file, on two workers: the
+    copies give the single analysis' faults, the broken one a failed row saying why; run
+    again, nothing is analysed twice."""
+    import csv
+    import shutil
+
+    from app.experiments.batch import analyze_batch
+
+    tmp, rep, _, _ = elbow_fault
+    folder = tmp_path / "clips"
+    folder.mkdir()
+    for name in ("a.mp4", "b.mp4"):
+        shutil.copy(tmp / "swim.mp4", folder / name)
+    (folder / "broken.mp4").write_bytes(b"not a video at all")
+    (folder / "notes.txt").write_text("not a video by its name: not looked at")
+    options = {"model": tmp / "marker.onnx", "camera": tmp / "swim.camera.toml",
+               "videos": False}
+    rows = analyze_batch(folder, "front_crawl", tmp_path / "out", options, workers=2)
+    assert [r["video"] for r in rows] == ["a.mp4", "b.mp4", "broken.mp4"]
+    for r in rows[:2]:
+        assert r["status"] == "ok", r
+        assert int(r["faults"]) == len(rep.faults) and r["top_fault"] == rep.faults[0].text
+        assert Path(r["report_html"]).exists()
+    assert rows[2]["status"] == "failed" and "broken.mp4" in rows[2]["error"]
+    with open(tmp_path / "out" / "batch.csv", newline="") as f:
+        assert [r["video"] for r in csv.DictReader(f)] == ["a.mp4", "b.mp4", "broken.mp4"]
+    t = (tmp_path / "out" / "a" / "report.json").stat().st_mtime_ns
+    again = analyze_batch(folder, "front_crawl", tmp_path / "out", options, workers=2)
+    assert again[:2] == rows[:2]
+    assert (tmp_path / "out" / "a" / "report.json").stat().st_mtime_ns == t
