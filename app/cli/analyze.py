@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from app.cli.options import JsonOpt
+from app.cli.options import AddressOpt, BackendOpt, JsonOpt, WorkersOpt
 from app.cli.output import emit, with_progress
 from app.pipeline.analyze import SUMMARY_KEYS
 
@@ -41,12 +41,9 @@ def analyze(
     batch: Annotated[Path | None, typer.Option(
         "--batch", help="Analyse every video of this folder instead, each into --out/<video "
                         "name>/, with --out/batch.csv; resumable.")] = None,
-    backend: Annotated[str, typer.Option(
-        "--backend", help="With --batch: local (processes here) or ray.")] = "local",
-    workers: Annotated[int | None, typer.Option(
-        "--workers", help="With --batch: analyses at once [default: one per core].")] = None,
-    address: Annotated[str | None, typer.Option(
-        "--address", help="With --batch --backend ray: the Ray cluster to join.")] = None,
+    backend: BackendOpt = "local",
+    workers: WorkersOpt = None,
+    address: AddressOpt = None,
     as_json: JsonOpt = False,
 ) -> None:
     """Compare a swimmer's footage with the reference, stroke phase by stroke phase."""

@@ -41,3 +41,15 @@ def parse_size(text: str | None) -> tuple[int, int] | None:
 Fluid = StrEnum("Fluid", {name: name for name in FLUID_MODELS})
 FluidOpt = Annotated[Fluid | None, typer.Option(
     "--fluid", help="Drag model [default: from the water config].")]
+
+
+# Where independent runs go (sweep, optimize, analyze --batch: app.experiments.backends).
+BackendOpt = Annotated[str, typer.Option(
+    "--backend", help="local (processes on this machine) or ray (a cluster, or a local Ray "
+                      "started and stopped for the command).")]
+WorkersOpt = Annotated[int | None, typer.Option(
+    "--workers", help="Runs at once [default: one per core].")]
+AddressOpt = Annotated[str | None, typer.Option(
+    "--address", help="With --backend ray: the running cluster to join (HOST:PORT, "
+                      "ray://HOST:PORT or auto) [default: a local Ray, started and stopped "
+                      "for the command].")]

@@ -9,7 +9,7 @@ from typing import Annotated
 
 import typer
 
-from app.cli.options import FluidOpt, JsonOpt
+from app.cli.options import AddressOpt, BackendOpt, FluidOpt, JsonOpt, WorkersOpt
 from app.cli.output import with_progress
 from common.errors import Interrupted
 
@@ -47,14 +47,9 @@ def sweep(
     water: Annotated[Path | None, typer.Option(
         "--water", help="Water and pool config [default: sample_configs/water.yaml; "
                         "sample_configs/water_long.yaml for the thesis' 100 m].")] = None,
-    backend: Annotated[str, typer.Option(
-        "--backend", help="local (processes on this machine) or ray.")] = "local",
-    workers: Annotated[int | None, typer.Option(
-        "--workers", help="Runs at once [default: one per core].")] = None,
-    address: Annotated[str | None, typer.Option(
-        "--address", help="With --backend ray: the running cluster to join (HOST:PORT, "
-                          "ray://HOST:PORT or auto) [default: a local Ray, started and "
-                          "stopped for the sweep].")] = None,
+    backend: BackendOpt = "local",
+    workers: WorkersOpt = None,
+    address: AddressOpt = None,
     as_json: JsonOpt = False,
 ) -> None:
     """Sweep one parameter over independent swims: results.csv (one row a run, every figure
@@ -144,12 +139,9 @@ def optimize(
     popsize: Annotated[int | None, typer.Option(
         "--popsize", help="Candidates a generation [default: CMA-ES's, 4 + 3 ln n].")] = None,
     fluid: FluidOpt = None,
-    backend: Annotated[str, typer.Option(
-        "--backend", help="local (processes on this machine) or ray.")] = "local",
-    workers: Annotated[int | None, typer.Option(
-        "--workers", help="Swims at once [default: one per core].")] = None,
-    address: Annotated[str | None, typer.Option(
-        "--address", help="With --backend ray: the running cluster to join.")] = None,
+    backend: BackendOpt = "local",
+    workers: WorkersOpt = None,
+    address: AddressOpt = None,
     as_json: JsonOpt = False,
 ) -> None:
     """Optimise a style with CMA-ES (cycle, breathing, key-pose targets) for speed or

@@ -5,8 +5,9 @@ or a local Ray started and stopped for the sweep)."""
 from __future__ import annotations
 
 import os
+import queue
 
-from app.jobs import Executor, LocalExecutor, RayExecutor
+from app.jobs import Executor, Job, LocalExecutor, RayExecutor
 from common.errors import StrokelabError
 
 BACKENDS = ("local", "ray")
@@ -30,3 +31,13 @@ def make_executor(backend: str, workers: int | None = None,
     if backend == "local":
         return LocalExecutor(workers=workers or os.cpu_count() or 1)
     return RayExecutor(workers=workers, address=address)
+
+
+def next_done(done: queue.Queue) -> Job:
+    """The next job put in ``done`` by its ``on_done``; waits in short slices so that a signal
+    reaches the main thread (Ctrl-C ends a sweep or a batch with the finished rows kept)."""
+    while True:
+        try:
+            return done.get(timeout=0.2)
+        except queue.Empty:
+            continue

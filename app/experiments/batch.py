@@ -66,7 +66,7 @@ def analyze_batch(folder: Path, style: str, out: Path, options: dict[str, Any],
     """Analyse every video of ``folder`` into ``out`` (see the module's docstring); returns the
     rows, in the videos' order. ``options`` are :func:`app.pipeline.analyze.analyze`'s keyword
     arguments (model, camera, ...). Reports stage ``"videos"``."""
-    from app.experiments.backends import check_backend, make_executor
+    from app.experiments.backends import check_backend, make_executor, next_done
 
     check_backend(backend, workers, address)
     vids = videos_in(folder)
@@ -95,12 +95,7 @@ def analyze_batch(folder: Path, style: str, out: Path, options: dict[str, Any],
             jobs = [ex.submit(analyze_one, str(v), style, str(out / v.stem), options,
                               on_done=done.put) for v in todo]
             for _ in jobs:
-                while True:
-                    try:
-                        job = done.get(timeout=0.2)
-                        break
-                    except queue.Empty:
-                        continue
+                job = next_done(done)
                 name = Path(job.args[0]).name
                 if job.status == "done":
                     rows[name] = job.result

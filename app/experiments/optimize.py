@@ -197,17 +197,14 @@ def _score(row: dict, objective: str) -> float | None:
 
 
 def _evaluate(ex, style_paths: list[Path], spec: OptimizeSpec) -> list[dict]:
+    from app.experiments.backends import next_done
+
     done: queue.Queue = queue.Queue()
     jobs = [ex.submit(swim_row, {"run": i, "style": str(p), "goal_distance_m": spec.distance_m,
                                  "fluid_model": spec.fluid_model}, on_done=done.put)
             for i, p in enumerate(style_paths)]
     for _ in jobs:
-        while True:
-            try:
-                done.get(timeout=0.2)
-                break
-            except queue.Empty:
-                continue
+        next_done(done)
     rows = []
     for job in jobs:
         if job.status == "done":

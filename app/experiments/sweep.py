@@ -246,7 +246,7 @@ def run_sweep(spec: SweepSpec, out: Path, backend: str = "local", workers: int |
               address: str | None = None, progress: Progress | None = None) -> SweepResult:
     """Run ``spec``'s runs that ``out`` does not hold yet on ``backend``, writing each row as
     it finishes; then the plots, the HTML page and the summary. Reports stage ``"runs"``."""
-    from app.experiments.backends import check_backend, make_executor
+    from app.experiments.backends import check_backend, make_executor, next_done
     from app.experiments.plots import write_outputs
 
     check_backend(backend, workers, address)
@@ -270,7 +270,7 @@ def run_sweep(spec: SweepSpec, out: Path, backend: str = "local", workers: int |
         try:
             jobs = [ex.submit(swim_row, p, on_done=done.put) for p in todo]
             for _ in jobs:
-                job = _next(done)
+                job = next_done(done)
                 if job.status == "done":
                     row = {c: _cell(job.result.get(c)) for c in COLUMNS}
                 else:  # the worker itself failed (killed, out of memory): a row that says so
@@ -289,12 +289,3 @@ def run_sweep(spec: SweepSpec, out: Path, backend: str = "local", workers: int |
     result.files, result.summary = write_outputs(spec, ordered, out)
     return result
 
-
-def _next(done: queue.Queue):
-    """The next finished job; waits in short slices so that a signal reaches the main thread
-    (Ctrl-C ends the sweep with the finished rows kept)."""
-    while True:
-        try:
-            return done.get(timeout=0.2)
-        except queue.Empty:
-            continue
