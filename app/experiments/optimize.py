@@ -217,12 +217,11 @@ def _evaluate(ex, style_paths: list[Path], spec: OptimizeSpec) -> list[dict]:
 def optimize(spec: OptimizeSpec, out: Path, backend: str = "local", workers: int | None = None,
              address: str | None = None, progress: Progress | None = None) -> OptimizeResult:
     """Search ``spec`` (see the module's docstring); reports stage ``"evaluations"``."""
-    import cma
-
     from app.experiments.backends import check_backend, make_executor
 
     check_backend(backend, workers, address)
     params, data = parameters(spec)
+    import cma
     out = Path(out)
     try:
         out.mkdir(parents=True, exist_ok=True)
