@@ -33,6 +33,20 @@ COLUMNS = PARAM_COLUMNS + METRIC_COLUMNS + WALL_COLUMNS
 FAILED_STOPS = ("flipped", "wall", "missed")
 
 
+def water_path(water: str | None):
+    """A sweep's ``water``: a file, or the name of a water config of sample_configs
+    (``water_long``), kept as a name so that a sweep's folder resumes from any checkout."""
+    from pathlib import Path
+
+    from common.paths import sample_configs_dir
+
+    if water is None:
+        return None
+    if "/" not in water and not water.endswith((".yaml", ".yml")):
+        return sample_configs_dir() / f"{water}.yaml"
+    return Path(water)
+
+
 def swim_row(params: dict[str, Any], progress: Progress | None = None) -> dict[str, Any]:
     """Swim ``params`` (the :data:`PARAM_COLUMNS`; ``goal_distance_m`` metres down the lane)
     and return its row (:data:`COLUMNS`). A refused config or a diverged simulation is a
@@ -48,7 +62,8 @@ def swim_row(params: dict[str, Any], progress: Progress | None = None) -> dict[s
                             cycle_duration_s=params.get("cycle_duration_s"),
                             voxels_per_axis=params.get("voxels_per_axis"),
                             fluid_model=params.get("fluid_model"),
-                            breathing=params.get("breathing"), water=params.get("water"))
+                            breathing=params.get("breathing"),
+                            water=water_path(params.get("water")))
         traj = simulate(config, progress)
     except StrokelabError as e:
         row.update(status="failed", error=str(e), wall_s=time.perf_counter() - wall,

@@ -50,7 +50,8 @@ class SweepSpec:
     voxels_per_axis: int | None = None
     cycle_duration_s: float | None = None
     breathing: str | None = None
-    water: str | None = None  # a water config file (default sample_configs/water.yaml)
+    # a water config file, or a sample config's name (water_long) [default: water.yaml]
+    water: str | None = None
 
     def runs(self) -> list[dict[str, Any]]:
         """The runs' parameters (:data:`app.experiments.runs.PARAM_COLUMNS`), in order."""
@@ -154,6 +155,7 @@ def check(spec: SweepSpec) -> None:
     is an error naming it."""
     import pydantic
 
+    from app.experiments.runs import water_path
     from sim.swim import SwimConfig, check_swim
 
     if spec.kind not in KINDS:
@@ -167,7 +169,7 @@ def check(spec: SweepSpec) -> None:
                                   cycle_duration_s=p["cycle_duration_s"],
                                   voxels_per_axis=p["voxels_per_axis"],
                                   fluid_model=p["fluid_model"], breathing=p["breathing"],
-                                  water=p["water"]))
+                                  water=water_path(p["water"])))
         except pydantic.ValidationError as e:
             first = e.errors()[0]
             raise StrokelabError(f"{what}: {'.'.join(map(str, first['loc']))}: "

@@ -19,7 +19,6 @@ from pathlib import Path
 from app.experiments.plots import THESIS_CYCLE_S, THESIS_VOXELS
 from app.experiments.sweep import SweepResult, SweepSpec, run_sweep
 from common.files import atomic_write_text
-from common.paths import sample_configs_dir
 from common.progress import Progress
 
 CYCLE_STYLES = ("butterfly", "front_crawl", "backstroke")
@@ -60,7 +59,7 @@ def adaptive_style(out: Path, style: str = "butterfly") -> Path:
 
 
 def experiments(out: Path) -> list[Experiment]:
-    long_water = str(sample_configs_dir() / "water_long.yaml")
+    long_water = "water_long"  # sample_configs/water_long.yaml by name: resumes anywhere
     out_dir = Path(out)
     out: list[Experiment] = []
     for fluid in FLUIDS:
