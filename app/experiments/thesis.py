@@ -137,8 +137,11 @@ def write_docs(done: list[tuple[Experiment, SweepResult]], docs: Path) -> None:
         cells += [_fmt(_f(vox[f].rows[i], "steps_per_s"), ".0f") for f in FLUIDS]
         lines.append(f"| {n} | " + " | ".join(cells) + " |")
     plateau = {f: vox[f].summary.get("speed_plateau_voxels") for f in FLUIDS}
-    lines += ["", f"Speed gains stay under 1% from {plateau['surface']} voxels per axis on "
-                  f"(surface law) and from {plateau['thesis']} (thesis law); the thesis: "
+    def on(p):
+        return f"from {p} voxels per axis on" if p is not None else "nowhere in this range"
+
+    lines += ["", f"Speed gains stay under 1% {on(plateau['surface'])} (surface law) and "
+                  f"{on(plateau['thesis'])} (thesis law); the thesis: "
                   f"{THESIS_VOXELS['speed_plateau']}. The thesis' frame rate fell below 30 fps "
                   f"above {THESIS_VOXELS['realtime_max']} voxels (Unity, rendering included); "
                   "here the physics alone runs at the steps per second above (one core, "
