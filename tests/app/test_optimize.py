@@ -37,7 +37,9 @@ def test_cma_es_improves_a_detuned_style_and_its_best_swims_as_reported(tmp_path
     assert r.best > r.start
     assert len(r.evaluations) == 24
     s = simulate(SwimConfig(style=str(r.best_style), distance_m=DIST_M)).metadata["summary"]
-    assert s["mean_speed_mps"] == r.best  # deterministic: the very swim it scored
+    # the very swim it scored (to 1e-9: a fresh process may differ from the worker in the
+    # last bit, 1.6159492237129738 against ...730 on one CI run)
+    assert s["mean_speed_mps"] == pytest.approx(r.best, rel=1e-9, abs=0)
     rep = json.loads((tmp_path / "opt" / "report.json").read_text())
     assert rep["gain"] == pytest.approx(r.best / r.start - 1)
     assert "cycle_duration_s" in rep["changed"]
