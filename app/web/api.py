@@ -320,12 +320,19 @@ def get_analysis(request: Request, id: str) -> dict:
 async def analysis_events(request: Request, id: str):
     web = _web(request)
     _analysis(web, id)
-    interval = web.config.progress_interval_s
+    return job_events(request, id, lambda: web.store.analysis(id))
+
+
+def job_events(request: Request, id: str, fetch) -> EventSourceResponse:
+    """A job's row streamed as Server-Sent Events: ``progress`` whenever its status, progress,
+    stage or error change, ``end`` when it is final, ``deleted`` when ``fetch()`` finds no row
+    any more; polled every ``progress_interval_s`` until then or until the client goes."""
+    interval = _web(request).config.progress_interval_s
 
     async def events():
         last = None
         while True:
-            row = web.store.analysis(id)
+            row = fetch()
             if row is None:
                 yield {"event": "deleted", "data": json.dumps({"id": id})}
                 return

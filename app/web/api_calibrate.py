@@ -5,7 +5,6 @@ The calibration itself is :mod:`vision.calibration`'s (:mod:`app.web.calibrate`)
 
 from __future__ import annotations
 
-import asyncio
 import json
 import shutil
 import time
@@ -15,15 +14,13 @@ from typing import Annotated
 import numpy as np
 from fastapi import APIRouter, Body, HTTPException, Request
 from fastapi.responses import FileResponse
-from sse_starlette.sse import EventSourceResponse
 
 from app.web import calibrate, uploads
-from app.web.api import _camera_out, _not_found, _web
+from app.web.api import FINAL, _camera_out, _not_found, _web, job_events
 from app.web.store import new_id, valid_id
 
 router = APIRouter(prefix="/api")
 
-FINAL = ("done", "failed", "cancelled")
 MEDIA = ("air", "water")
 
 _CALIBRATION_FORM = {"requestBody": {"required": True, "content": {"multipart/form-data": {
@@ -147,27 +144,7 @@ def get_calibration(request: Request, id: str) -> dict:
 async def calibration_events(request: Request, id: str):
     web = _web(request)
     _calibration(web, id)
-    interval = web.config.progress_interval_s
-
-    async def events():
-        last = None
-        while True:
-            row = web.store.get("calibrations", id)
-            if row is None:
-                yield {"event": "deleted", "data": json.dumps({"id": id})}
-                return
-            now = {k: row[k] for k in ("status", "progress", "stage", "error")}
-            if now != last:
-                yield {"event": "progress", "data": json.dumps(now)}
-                last = now
-            if row["status"] in FINAL:
-                yield {"event": "end", "data": json.dumps(now)}
-                return
-            if await request.is_disconnected():
-                return
-            await asyncio.sleep(interval)
-
-    return EventSourceResponse(events(), ping=15)
+    return job_events(request, id, lambda: web.store.get("calibrations", id))
 
 
 @router.post("/calibrations/{id}/footage", openapi_extra=_FOOTAGE_FORM,
