@@ -100,10 +100,17 @@ class World:
                                    dtype=int)
         self._ball_idx = [np.array([self._targets.index(n) for n in b.dofs])
                           for b in self._balls]
-        # the body's joint DOFs (every DOF but the free root's): where the servos act
-        self._joint_dofs = np.array([i for i in range(m.nv) if m.dof_jntid[i] !=
-                                     m.joint(ROOT_JOINT).id], dtype=int)
-        self._qvel0 = np.zeros(len(self._joint_dofs))
+        # the body's joint DOFs (every DOF after the free root's six): where the servos act.
+        # Views into MuJoCo's own arrays, made once: servo_power_w runs every step.
+        j = slice(self._root_dof + 6, m.nv)
+        if set(range(m.nv)) - set(range(j.start, j.stop)) != set(
+                range(self._root_dof, self._root_dof + 6)):
+            raise RuntimeError("the free root's DOFs must come first in the model")
+        d = self.data
+        self._servo_terms = (d.qfrc_actuator[j], d.qfrc_damper[j], d.qfrc_applied[j])
+        self._joint_qvel = d.qvel[j]
+        self._qvel0 = np.zeros(m.nv - j.start)  # the last step's starting joint speeds
+        self._power = np.zeros(m.nv - j.start)  # scratch for servo_power_w
         # the servos' own gains, so that scale_gains() always scales from them
         self._kp0 = {n: float(m.actuator_gainprm[i, 0]) for n, i in self._act.items()}
         self._damping0 = {n: float(m.dof_damping[m.joint(n).dofadr[0]]) for n in self._act}
@@ -246,11 +253,14 @@ class World:
         joint's damping is the PD's kv + kp dt). Balance and steering act through the same
         servos, so they are in it; the water's forces (on the bodies, ``xfrc_applied``) are
         not."""
-        d, j = self.data, self._joint_dofs
         # the torques of the last step, computed from its starting state (MuJoCo's actuation
         # and damping, the ball's spring), times the joint speeds they acted on
-        tau = d.qfrc_actuator[j] + d.qfrc_damper[j] + d.qfrc_applied[j]
-        return float(np.abs(tau * self._qvel0).sum())
+        act, damper, applied = self._servo_terms
+        p = self._power
+        np.add(act, damper, out=p)
+        np.add(p, applied, out=p)
+        np.multiply(p, self._qvel0, out=p)
+        return float(np.abs(p, out=p).sum())
 
     # --- stepping -------------------------------------------------------------------------------
 
@@ -260,7 +270,7 @@ class World:
         m, d, water = self.model, self.data, self.water
         for _ in range(n):
             t = d.time
-            self._qvel0[:] = d.qvel[self._joint_dofs]  # the step's starting joint speeds
+            self._qvel0[:] = self._joint_qvel  # the step's starting joint speeds
             mujoco.mj_step1(m, d)
             for b in self._balls:
                 b.torque(d)
