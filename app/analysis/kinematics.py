@@ -38,6 +38,7 @@ from app.analysis.events import Events, detect_events, event_words
 from app.analysis.phases import PhaseCut, PhasePlan, cut_phases
 from app.analysis.signals import trunk_length
 from common.errors import StrokelabError
+from common.rotations import quat_to_matrix
 
 START_M = 5.0  # cycles are measured once the head is this far from where it started
 
@@ -206,18 +207,6 @@ def included_angle_deg(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarra
     u, v = np.asarray(a) - b, np.asarray(c) - b
     cos = (u * v).sum(-1) / (np.linalg.norm(u, axis=-1) * np.linalg.norm(v, axis=-1))
     return np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
-
-
-def quat_to_matrix(q: np.ndarray) -> np.ndarray:
-    """[...,3,3] rotation matrices of unit quaternions [...,4] (w, x, y, z), as MuJoCo."""
-    q = np.asarray(q, dtype=float)
-    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
-    w, x, y, z = np.moveaxis(q, -1, 0)
-    return np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-    ], -2)
 
 
 _SIGNS = np.array(list(itertools.product((-1, 1), repeat=3)), dtype=float)
