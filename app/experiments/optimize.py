@@ -17,6 +17,7 @@ search. Writes ``best_style.yaml`` (loadable by ``simulate --style FILE``), ``ev
 
 from __future__ import annotations
 
+import base64
 import copy
 import csv
 import io
@@ -113,6 +114,7 @@ def _style_data(style: str) -> tuple[dict, Path]:
 
 def parameters(spec: OptimizeSpec) -> tuple[list[Param], dict]:
     """The searched parameters of ``spec`` and the style's data they change."""
+    from common import configio
     from sim.breathing import OFF, BreathingConfig, breathing_path
     from sim.config import SwimmerConfig
     from sim.style import body_for_style, load_style
@@ -136,7 +138,7 @@ def parameters(spec: OptimizeSpec) -> tuple[list[Param], dict]:
         c = style.cycle_duration_s
         params.append(Param("cycle", "cycle_duration_s", max(lo, 0.5 * c), min(hi, 2.0 * c), c))
     if "breathing" in spec.params:
-        names = (OFF, *configio_patterns(BreathingConfig, breathing_path()))
+        names = (OFF, *configio.load(BreathingConfig, breathing_path()).patterns)
         if style.breathing not in names:
             raise StrokelabError(f"--params breathing: the style breathes {style.breathing!r}, "
                                  "a pattern file; the search chooses among the named patterns "
@@ -160,12 +162,6 @@ def parameters(spec: OptimizeSpec) -> tuple[list[Param], dict]:
         raise StrokelabError(f"--params {','.join(spec.params)}: nothing to search in "
                              f"{spec.style}")
     return params, data
-
-
-def configio_patterns(cls, path: Path) -> tuple[str, ...]:
-    from common import configio
-
-    return tuple(configio.load(cls, path).patterns)
 
 
 def style_with(data: dict, params: list[Param], xs, header: str = "") -> str:
@@ -295,6 +291,8 @@ def _write_outputs(r: OptimizeResult, params: list[Param], best_x, unit: str) ->
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
+    from app.experiments.plots import png_bytes
+
     names = [p.name for p in params]
     cols = ["evaluation", "generation", "objective", "status", "error", "style", *names]
     buf = io.StringIO()
@@ -325,8 +323,9 @@ def _write_outputs(r: OptimizeResult, params: list[Param], best_x, unit: str) ->
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
+    png = png_bytes(fig)
     with atomic_path(r.out / "convergence.png") as tmp:
-        fig.savefig(tmp, format="png")
+        tmp.write_bytes(png)
 
     changed = {p.name: {"start": p.start, "best": p.value(x)}
                for p, x in zip(params, best_x, strict=True) if p.value(x) != p.value(p.x0())}
@@ -338,16 +337,13 @@ def _write_outputs(r: OptimizeResult, params: list[Param], best_x, unit: str) ->
     atomic_write_text(r.out / "report.json", json.dumps(rep, indent=1) + "\n")
     rows = "".join(f"<tr><td>{k}</td><td>{v['start']}</td><td>{v['best']}</td></tr>"
                    for k, v in changed.items())
-    with open(r.out / "convergence.png", "rb") as f:
-        import base64
-
-        png = base64.b64encode(f.read()).decode()
+    png_b64 = base64.b64encode(png).decode()
     atomic_write_text(r.out / "index.html", f"""<!doctype html>
 <html lang="en"><head><meta charset="utf-8"><title>strokelab optimize</title>
 <style>body {{ font: 15px/1.45 system-ui, sans-serif; margin: 1.5rem auto; max-width: 60rem;
 padding: 0 1rem; }} td, th {{ padding: 2px 8px; border-bottom: 1px solid #dde3ea; }}</style>
 </head><body><h1>strokelab optimize: {Path(r.spec.style).name}, {r.spec.objective}</h1>
-<p>{summary_line(rep)}</p><img alt="convergence" src="data:image/png;base64,{png}">
+<p>{summary_line(rep)}</p><img alt="convergence" src="data:image/png;base64,{png_b64}">
 <table><tr><th>parameter</th><th>start</th><th>best</th></tr>{rows}</table>
 <p><a href="best_style.yaml">best_style.yaml</a> · <a href="evaluations.csv">evaluations.csv</a>
 </p></body></html>

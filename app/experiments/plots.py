@@ -96,9 +96,15 @@ def _figure(kind: str, rows, ys: list[tuple[str, str]], title: str,
     return fig
 
 
-def _save(fig, path: Path) -> Path:
+def png_bytes(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png")
+    return buf.getvalue()
+
+
+def _save(png: bytes, path: Path) -> Path:
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png")
+        tmp.write_bytes(png)
     return path
 
 
@@ -121,10 +127,11 @@ def write_outputs(spec, rows: list[dict[str, str]], out: Path) -> tuple[list[Pat
         figs.append(("speed.png", _figure(spec.kind, rows, [("mean_speed_mps",
                                                              "mean speed (m/s)")],
                                           f"Mean speed ({where})")))
-    files = [_save(fig, out / name) for name, fig in figs]
+    pngs = [(name, png_bytes(fig)) for name, fig in figs]  # rendered once: file and page
+    files = [_save(png, out / name) for name, png in pngs]
     summary = summarize(spec, rows)
     files.append(atomic_write_text(out / "summary.json", json.dumps(summary, indent=1) + "\n"))
-    files.append(atomic_write_text(out / "index.html", _page(spec, rows, summary, figs)))
+    files.append(atomic_write_text(out / "index.html", _page(spec, rows, summary, pngs)))
     return files, summary
 
 
@@ -151,12 +158,10 @@ def summary_line(summary: dict) -> str:
     return line + tail
 
 
-def _page(spec, rows, summary, figs) -> str:
+def _page(spec, rows, summary, pngs: list[tuple[str, bytes]]) -> str:
     imgs = []
-    for name, fig in figs:
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png")
-        b64 = base64.b64encode(buf.getvalue()).decode()
+    for name, png in pngs:
+        b64 = base64.b64encode(png).decode()
         imgs.append(f'<figure><img alt="{html.escape(name)}" src="data:image/png;base64,{b64}">'
                     f"<figcaption>{html.escape(name)}</figcaption></figure>")
     cols = ("run", "value", "status", "time_to_goal_s", "mean_speed_mps", "stroke_rate_cpm",

@@ -11,14 +11,13 @@ crawl's reach), so these run on the human joint set only; see docs/experiments.m
 
 from __future__ import annotations
 
-import os
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
 from app.experiments.plots import THESIS_CYCLE_S, THESIS_VOXELS
 from app.experiments.sweep import SweepResult, SweepSpec, run_sweep
-from common.files import atomic_write_text
+from common.files import atomic_path, atomic_write_text
 from common.progress import Progress
 
 CYCLE_STYLES = ("butterfly", "front_crawl", "backstroke")
@@ -207,6 +206,5 @@ def write_docs(done: list[tuple[Experiment, SweepResult]], docs: Path) -> None:
 
 
 def _copy(src: Path, dst: Path) -> None:
-    tmp = dst.with_name(f".{dst.name}.{os.getpid()}.tmp")
-    shutil.copyfile(src, tmp)
-    os.replace(tmp, dst)
+    with atomic_path(dst) as tmp:
+        shutil.copyfile(src, tmp)
