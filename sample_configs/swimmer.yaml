@@ -20,6 +20,9 @@ height_m: 1.93
 mass_kg: 88.0
 # Which joint set of `joint_sets` below the model uses: `human` (default) or `thesis` (Table 3.1).
 joint_set: human
+# Which density of the lungs of `lungs.presets` below the body floats with: `human` (default: the
+# whole body 955 kg/m^3 inhaled, 990 exhaled) or `thesis` (610/710: the whole body 837/900).
+lungs_preset: human
 
 # Mass fractions: Clauser, McConville & Young (1969, AMRL-TR-69-70), percent of body mass:
 # head 7.3, trunk 50.7, upper arm 2.6, forearm 1.6, hand 0.7, thigh 10.3, calf 4.3, foot 1.5.
@@ -27,8 +30,7 @@ joint_set: human
 # (thorax + abdomen 0.355 : pelvis 0.142, Winter table 4.1): torso 0.362, pelvis 0.145.
 # Densities: Dempster (1955) via Winter table 4.1 (head 1.11, arm 1.07-1.16, leg 1.05-1.10 g/cm^3),
 # lowered a little for the lean, trained swimmer where Clauser's cadaver values are higher. The torso
-# holds the lungs: 610 kg/m^3 with lungs full, 710 exhaled (thesis 2.2.1, from Bostanci et al. 2013
-# lung volumes and Clauser's torso volume); `lungs` below names the range for the breathing model.
+# holds the lungs: its density is the `lungs` preset's (below), between inhaled and exhaled.
 # drag_coefficient is the flat-plate C_d of the `surface` drag model for that segment's faces:
 # about 1 for limbs and flat hands and feet (Hoerner 1965, plates 1.17, cylinders broadside 1.0-1.2),
 # lower for the rounded head and trunk (a sphere or rounded front: 0.3-0.5).
@@ -44,7 +46,6 @@ segments:
     joint: waist
     joint_m: [0.0, 0.0, 1.13]
     mass_fraction: 0.362
-    density_kg_m3: 610
     size_m: [0.25, 0.36, 0.52]
     center_m: [0.0, 0.0, 1.39]
     drag_coefficient: 0.4
@@ -118,11 +119,22 @@ segments:
     center_m: [0.08, 0.09, 0.025]
     drag_coefficient: 1.0
 
-# Torso density range for the breathing model (thesis 3.5): the torso's own density above is the
-# inhaled value; exhaled lungs make it denser.
+# The lungs (thesis 3.5): the torso's density between a full breath in and a normal breath out,
+# for the breathing model; `lungs_preset` above picks one.
+# human: the whole body about 950-1000 kg/m^3 as a swimmer floats, a few per cent above the water
+#   at a full breath and just afloat breathed out (McArdle, Katch & Katch 2010, body composition: density
+#   with air in the lungs; a lean man is ~1070 kg/m^3 at residual lung volume, Siri 1961 fat-free
+#   1100 / fat 900 kg/m^3, and floats only with air in his lungs). Torso 810 and 885 kg/m^3 give
+#   the whole body 955 and 990 kg/m^3 (tests/sim/test_kinematics.py), a breath of
+#   31.9 kg x (1/810 - 1/885) m^3/kg = 3.3 L between them, the size of a tidal breath in hard
+#   swimming (2-3.5 L; e.g. Holmer 1974, Acta Physiol Scand Suppl 407).
+# thesis: the thesis' own values (2.2.1, from Bostanci et al. 2013 lung volumes and Clauser's torso
+#   volume), 610 full and 710 exhaled: the whole body 837/900 kg/m^3, floating 10-16% above water.
 lungs:
   segment: torso
-  exhaled_density_kg_m3: 710
+  presets:
+    human: {inhaled_density_kg_m3: 810, exhaled_density_kg_m3: 885}
+    thesis: {inhaled_density_kg_m3: 610, exhaled_density_kg_m3: 710}
 
 # The 18 skeleton keypoints (DESIGN.md) as MJCF sites: the segment that carries each, and its
 # position in the standing pose. Bilateral keypoints get l_/r_ like the segments.

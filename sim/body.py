@@ -177,7 +177,8 @@ def build_body(cfg: SwimmerConfig, joint_set: str | None = None) -> Body:
                 center_m=tuple(float(x) for x in center),
                 half_size_m=tuple(0.5 * x for x in sc.size_m),
                 mass_kg=sc.mass_fraction * total,
-                density_kg_m3=sc.density_kg_m3,
+                density_kg_m3=(sc.density_kg_m3 if sc.density_kg_m3 is not None
+                               else cfg.lungs_density().inhaled_density_kg_m3),
                 drag_coefficient=sc.drag_coefficient,
                 dofs=tuple(dofs), torque_limit_nm=torque, armature_kg_m2=armature,
                 ball=ball, joint_name=joint_name if sc.joint is not None else "",
@@ -193,8 +194,8 @@ def build_body(cfg: SwimmerConfig, joint_set: str | None = None) -> Body:
 
     lungs = None
     if cfg.lungs is not None:
-        lungs = (cfg.lungs.segment, cfg.segments[cfg.lungs.segment].density_kg_m3,
-                 cfg.lungs.exhaled_density_kg_m3)
+        d = cfg.lungs_density()
+        lungs = (cfg.lungs.segment, d.inhaled_density_kg_m3, d.exhaled_density_kg_m3)
     return Body(
         segments=tuple(segments), keypoints=tuple(keypoints),
         kp_per_kg=cfg.control.kp_nm_per_rad_per_kg, kv_per_kg=cfg.control.kv_nms_per_rad_per_kg,

@@ -44,7 +44,8 @@ class SegmentConfig(Strict):
     joint_m: Vec3 | None = None
     bilateral: bool = False
     mass_fraction: Positive
-    density_kg_m3: Positive
+    # the lungs' segment leaves it out: its density is the lungs preset's (inhaled to exhaled)
+    density_kg_m3: Positive | None = None
     size_m: PositiveVec3
     center_m: Vec3
     drag_coefficient: Annotated[float, Field(ge=0)]
@@ -74,9 +75,16 @@ class JointConfig(Strict):
         return dofs
 
 
+class LungsDensity(Strict):
+    """The lungs' segment's density with the lungs full and emptied to a normal breath out."""
+
+    inhaled_density_kg_m3: Positive
+    exhaled_density_kg_m3: Positive
+
+
 class LungsConfig(Strict):
     segment: str
-    exhaled_density_kg_m3: Positive
+    presets: dict[str, LungsDensity] = Field(min_length=1)
 
 
 class ControlConfig(Strict):
@@ -90,6 +98,8 @@ class SwimmerConfig(Strict):
     height_m: Positive
     mass_kg: Positive
     joint_set: str
+    # which of `lungs.presets` sets the lungs' segment's density (the body's float)
+    lungs_preset: str | None = None
     segments: dict[str, SegmentConfig] = Field(min_length=1)
     lungs: LungsConfig | None = None
     keypoints: dict[str, KeypointConfig] = Field(default_factory=dict)
@@ -163,14 +173,31 @@ class SwimmerConfig(Strict):
                 raise Invalid(("keypoints", name, "bilateral"),
                               f"must match segment {kp.segment!r} (bilateral: "
                               f"{self.segments[kp.segment].bilateral})")
+        lungs_segment = self.lungs.segment if self.lungs is not None else None
+        for name, seg in self.segments.items():
+            if name == lungs_segment and seg.density_kg_m3 is not None:
+                raise Invalid(("segments", name, "density_kg_m3"),
+                              "the lungs' segment takes its density from lungs.presets; "
+                              "remove density_kg_m3 here")
+            if name != lungs_segment and seg.density_kg_m3 is None:
+                raise Invalid(("segments", name), "density_kg_m3 is missing")
         if self.lungs is not None:
             if self.lungs.segment not in self.segments:
                 raise Invalid(("lungs", "segment"),
                               _unknown("segment", self.lungs.segment, self.segments))
-            inhaled = self.segments[self.lungs.segment].density_kg_m3
-            if self.lungs.exhaled_density_kg_m3 < inhaled:
-                raise Invalid(("lungs", "exhaled_density_kg_m3"),
-                              f"exhaled lungs must be denser than inhaled ({inhaled} kg/m^3)")
+            for preset, d in self.lungs.presets.items():
+                if d.exhaled_density_kg_m3 < d.inhaled_density_kg_m3:
+                    raise Invalid(("lungs", "presets", preset, "exhaled_density_kg_m3"),
+                                  "exhaled lungs must be denser than inhaled "
+                                  f"({d.inhaled_density_kg_m3:g} kg/m^3)")
+            if self.lungs_preset is None:
+                raise Invalid(("lungs_preset",), "missing: name one of lungs.presets ("
+                              f"{', '.join(self.lungs.presets)})")
+            if self.lungs_preset not in self.lungs.presets:
+                raise Invalid(("lungs_preset",),
+                              _unknown("lungs preset", self.lungs_preset, self.lungs.presets))
+        elif self.lungs_preset is not None:
+            raise Invalid(("lungs_preset",), "there is no `lungs` section to take it from")
         if self.joint_set not in self.joint_sets:
             raise Invalid(("joint_set",), _unknown("joint set", self.joint_set, self.joint_sets))
         used = {s.joint for s in self.segments.values() if s.joint is not None}
@@ -194,6 +221,10 @@ class SwimmerConfig(Strict):
     @classmethod
     def load(cls, path: Path | None = None) -> SwimmerConfig:
         return configio.load(cls, path or sample_configs_dir() / "swimmer.yaml")
+
+    def lungs_density(self) -> LungsDensity | None:
+        """The lungs' segment's inhaled and exhaled density (kg/m^3) of the chosen preset."""
+        return None if self.lungs is None else self.lungs.presets[self.lungs_preset]
 
 
 def _unknown(kind: str, name: object, known: object) -> str:

@@ -125,6 +125,8 @@ class SwimConfig(BaseModel):
     water: Path | None = None
     settings: Path | None = None
     height_m: Annotated[float, Field(ge=1.0, le=2.4)] | None = None  # the body scaled to it
+    joint_set: str | None = None  # of the swimmer config's joint_sets [default: its joint_set]
+    lungs_preset: str | None = None  # of its lungs.presets [default: its lungs_preset]
 
     @model_validator(mode="after")
     def _one_goal(self) -> SwimConfig:
@@ -245,6 +247,8 @@ def _load_checked(config: SwimConfig):
     swimmer_cfg = SwimmerConfig.load(config.swimmer)
     if config.height_m is not None:
         swimmer_cfg = swimmer_cfg.scaled(config.height_m)
+    swimmer_cfg = configio.override(swimmer_cfg, "--joint-set", joint_set=config.joint_set)
+    swimmer_cfg = configio.override(swimmer_cfg, "--lungs", lungs_preset=config.lungs_preset)
     water_cfg = configio.override(WaterConfig.load(config.water), "--voxels",
                                   voxels_per_axis=config.voxels_per_axis)
     water_cfg = configio.override(water_cfg, "--fluid", fluid_model=config.fluid_model)
@@ -345,6 +349,7 @@ def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory
                         realtime_factor=world.data.time / max(wall, 1e-9))
     summary.update(voxels_per_axis=water_cfg.voxels_per_axis,
                    fluid_model=water_cfg.fluid_model, breathing=su.breathing.name,
+                   joint_set=su.body.joint_set, lungs_preset=su.swimmer_cfg.lungs_preset,
                    stop_reason=reason, stop_detail=detail, servo_work_j=work_j,
                    distance_per_kj=(summary["distance_m"] / (work_j / 1000.0)
                                     if work_j > 0 else None))

@@ -18,6 +18,12 @@ WaterOpt = Annotated[Path | None, typer.Option(
     "--water", help="Water and pool config [default: sample_configs/water.yaml].")]
 VoxelsOpt = Annotated[int | None, typer.Option(
     "--voxels", help="Voxels per axis, 1-32 [default: from the water config].")]
+JointSetOpt = Annotated[str | None, typer.Option(
+    "--joint-set", help="Joint set of the swimmer config: human or thesis (Table 3.1) "
+                        "[default: its joint_set].")]
+LungsOpt = Annotated[str | None, typer.Option(
+    "--lungs", help="Lungs preset of the swimmer config (how the body floats): human or "
+                    "thesis (610/710 kg/m^3) [default: its lungs_preset].")]
 
 
 def parse_size(text: str | None) -> tuple[int, int] | None:

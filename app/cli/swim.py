@@ -8,7 +8,8 @@ from typing import Annotated
 
 import typer
 
-from app.cli.options import FluidOpt, JsonOpt, SwimmerOpt, VoxelsOpt, WaterOpt
+from app.cli.options import (FluidOpt, JointSetOpt, JsonOpt, LungsOpt, SwimmerOpt, VoxelsOpt,
+                             WaterOpt)
 from app.cli.output import emit, fmt, with_progress
 from common import configio
 from common.errors import StrokelabError
@@ -19,7 +20,7 @@ FLOAT_KEYS = ("draft_m", "equilibrium_height_m", "roll_deg", "pitch_deg", "realt
 SUMMARY_KEYS = ("style", "distance_m", "time_s", "reached_target", "stop_reason",
                 "mean_speed_mps", "speed_cv", "stroke_rate_cpm", "stroke_length_m", "cycles",
                 "max_roll_deg", "servo_work_j", "distance_per_kj", "realtime_factor",
-                "voxels_per_axis", "fluid_model", "breathing")
+                "voxels_per_axis", "fluid_model", "breathing", "joint_set", "lungs_preset")
 
 
 def _configs(swimmer: Path | None, water: Path | None, voxels: int | None, fluid):
@@ -46,8 +47,7 @@ def model(
         "--out", help="Where to write the MJCF (swimmer) or the .onnx (marker-pose).")] = ...,
     swimmer: SwimmerOpt = None,
     water: WaterOpt = None,
-    joint_set: Annotated[str | None, typer.Option(
-        "--joint-set", help="Joint set of the swimmer config [default: its joint_set].")] = None,
+    joint_set: JointSetOpt = None,
     markers: Annotated[Path | None, typer.Option(
         "--markers", help="marker-pose: the marker palette [default: "
                           "sample_configs/markers.yaml].")] = None,
@@ -115,7 +115,8 @@ def _parse_target(text: str | None) -> tuple[float, float] | None:
 
 
 _FLAGS = {"distance_m": "--distance", "seconds": "--seconds", "cycle_duration_s": "--cycle",
-          "target_m": "--target", "voxels_per_axis": "--voxels", "breathing": "--breathing"}
+          "target_m": "--target", "voxels_per_axis": "--voxels", "breathing": "--breathing",
+          "joint_set": "--joint-set", "lungs_preset": "--lungs"}
 
 
 def simulate(
@@ -139,6 +140,8 @@ def simulate(
     = None,
     swimmer: SwimmerOpt = None,
     water: WaterOpt = None,
+    joint_set: JointSetOpt = None,
+    lungs: LungsOpt = None,
     as_json: JsonOpt = False,
 ) -> None:
     """Swim a style toward a target and report speed, stroke rate and roll."""
@@ -155,7 +158,8 @@ def simulate(
         config = SwimConfig(style=style, distance_m=distance, seconds=seconds,
                             cycle_duration_s=cycle, voxels_per_axis=voxels,
                             fluid_model=fluid.value if fluid else None, breathing=breathing,
-                            target_m=_parse_target(target), swimmer=swimmer, water=water)
+                            target_m=_parse_target(target), swimmer=swimmer, water=water,
+                            joint_set=joint_set, lungs_preset=lungs)
     except pydantic.ValidationError as e:
         first = e.errors()[0]
         loc = first["loc"]

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from sim.breathing import load_breathing
+from sim.config import SwimmerConfig
 from sim.errors import ConfigError
 from sim.swim import SwimConfig, simulate
 
@@ -27,11 +28,21 @@ def test_recorded_density_is_the_piecewise_function_at_every_sample(pattern):
     meta = traj.metadata
     n_poses = len(traj.phase_names)
     pose_s = meta["cycle_duration_s"] / n_poses
-    br = load_breathing(pattern, n_poses, pose_s, 610.0, 710.0)
-    want = _reference_density(traj.t, br.pattern, n_poses, pose_s, 610.0, 710.0)
+    lungs = SwimmerConfig.load().lungs_density()  # the default preset's
+    inhaled, exhaled = lungs.inhaled_density_kg_m3, lungs.exhaled_density_kg_m3
+    br = load_breathing(pattern, n_poses, pose_s, inhaled, exhaled)
+    want = _reference_density(traj.t, br.pattern, n_poses, pose_s, inhaled, exhaled)
     assert traj.torso_density == pytest.approx(want, abs=1e-9)
+    assert traj.torso_density.min() == pytest.approx(inhaled, abs=2.0)
+    assert traj.torso_density.max() == pytest.approx(exhaled, abs=2.0)
+
+
+def test_the_thesis_lungs_preset_breathes_610_to_710():
+    traj = simulate(SwimConfig(style="front_crawl", seconds=4.0, breathing="crawl_bilateral",
+                               lungs_preset="thesis"))
     assert traj.torso_density.min() == pytest.approx(610.0, abs=2.0)
     assert traj.torso_density.max() == pytest.approx(710.0, abs=2.0)
+    assert traj.metadata["summary"]["lungs_preset"] == "thesis"
 
 
 def test_breathing_patterns_change_how_high_the_torso_floats():

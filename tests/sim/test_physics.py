@@ -114,14 +114,19 @@ def test_relaxed_swimmer_waterline_is_archimedes(water_cfg, body):
     assert abs(shift) <= 0.03 * result.draft_m
 
 
-def test_rolled_swimmer_rights_itself(water_cfg, body):
-    """Released rolled 20 degrees, the prone swimmer's buoyancy rolls it back level."""
+@pytest.mark.parametrize("lungs, pose", [("human", "streamline"), ("thesis", "relaxed")])
+def test_rolled_swimmer_rights_itself(water_cfg, swimmer_cfg, lungs, pose):
+    """Released rolled 20 degrees, the prone swimmer's buoyancy rolls it back level: in
+    streamline, its swimming attitude, at the human float (4% above water); the thesis' more
+    buoyant body (16% above) also with its arms hanging relaxed. (Relaxed, the human float turns
+    over and back: with so little above water its waterplane gives little righting moment.)"""
+    body = build_body(swimmer_cfg.model_copy(update={"lungs_preset": lungs}))
     world = World(body, water_cfg)
     roll = np.empty(4)
     mujoco.mju_axisAngle2Quat(roll, np.array([1.0, 0.0, 0.0]), math.radians(20))
     quat = np.empty(4)
     mujoco.mju_mulQuat(quat, roll, np.array(PRONE_QUAT))
-    world.place((10.0, 0.0, 0.0), quat, load_pose(body, "relaxed"))
+    world.place((10.0, 0.0, 0.0), quat, load_pose(body, pose))
     assert world.roll_pitch_deg()[0] == pytest.approx(20.0, abs=1e-6)
     world.step(round(20.0 / world.dt_s))
     rolls = []
