@@ -110,6 +110,10 @@ class StyleConfig(Strict):
     # path between key-poses differs from a hinge chain's, so a style tuned on one swims
     # differently on the other; the swimmer config's own choice holds for the joints not named
     ball_joints: list[str] = Field(default_factory=list)
+    # the joint set (swimmer.yaml `joint_sets`) the key-poses are posed within, when it is not
+    # the swimmer config's own (the thesis' versions of the strokes: `thesis`); a swim's
+    # --joint-set still overrides it
+    joint_set: str | None = None
 
     def check(self) -> None:
         _check_shares(self.key_poses, ("key_poses",))
@@ -293,12 +297,18 @@ def _clocks(body: Body, cfg: StyleConfig, source) -> tuple[Clock, ...]:
 
 def body_for_style(swimmer: SwimmerConfig, name_or_path: str | Path,
                    joint_set: str | None = None) -> Body:
-    """The body a style swims with: ``swimmer`` with the joints the style names in
-    ``ball_joints`` made ball joints (errors name the file and line: an unknown joint, or one
-    the joint set does not give all three DOFs)."""
+    """The body a style swims with: ``swimmer`` in ``joint_set`` (given: a swim's --joint-set;
+    else the style's own ``joint_set``; else the swimmer config's), with the joints the style
+    names in ``ball_joints`` made ball joints (errors name the file and line: an unknown joint
+    set or joint, or one the joint set does not give all three DOFs)."""
     path = style_path(name_or_path)
     data, source = configio.read_yaml(path)
     cfg = configio.validate(StyleConfig, data, source)
+    if joint_set is None and cfg.joint_set is not None:
+        if cfg.joint_set not in swimmer.joint_sets:
+            raise source.error(("joint_set",), f"unknown joint set {cfg.joint_set!r}; known: "
+                                               f"{', '.join(swimmer.joint_sets)}")
+        joint_set = cfg.joint_set
     if not cfg.ball_joints:
         return build_body(swimmer, joint_set)
     joints = dict(swimmer.joints)

@@ -253,7 +253,7 @@ def _load_checked(config: SwimConfig):
                                   voxels_per_axis=config.voxels_per_axis)
     water_cfg = configio.override(water_cfg, "--fluid", fluid_model=config.fluid_model)
     settings = SwimSettings.load(config.settings)
-    body = body_for_style(swimmer_cfg, config.style)
+    body = body_for_style(swimmer_cfg, config.style, config.joint_set)
     style = load_style(config.style, body, config.cycle_duration_s)
     lo, hi = settings.cycle_range_s
     if not lo <= style.cycle_duration_s <= hi:
