@@ -9,7 +9,15 @@ from typing import Annotated
 
 import typer
 
-from app.cli.options import AddressOpt, BackendOpt, FluidOpt, JsonOpt, WorkersOpt
+from app.cli.options import (
+    AddressOpt,
+    BackendOpt,
+    FluidOpt,
+    JointSetOpt,
+    JsonOpt,
+    LungsOpt,
+    WorkersOpt,
+)
 from app.cli.output import with_progress
 from common.errors import Interrupted
 
@@ -47,6 +55,8 @@ def sweep(
     water: Annotated[Path | None, typer.Option(
         "--water", help="Water and pool config [default: sample_configs/water.yaml; "
                         "sample_configs/water_long.yaml for the thesis' 100 m].")] = None,
+    joint_set: JointSetOpt = None,
+    lungs: LungsOpt = None,
     backend: BackendOpt = "local",
     workers: WorkersOpt = None,
     address: AddressOpt = None,
@@ -59,6 +69,9 @@ def sweep(
     from common.errors import StrokelabError
 
     if kind == "thesis":
+        if joint_set is not None or lungs is not None:
+            raise StrokelabError("--joint-set, --lungs: sweep thesis runs the thesis' own "
+                                 "settings beside the defaults; leave them out")
         return _thesis(out, style, values, range_, docs, backend, workers, address, as_json)
     if style is None:
         raise StrokelabError("--style: give the style to sweep (a name or a style YAML file)")
@@ -72,7 +85,8 @@ def sweep(
     spec = SweepSpec(kind, style, vals, distance_m=distance,
                      fluid_model=fluid.value if fluid else None, voxels_per_axis=voxels,
                      cycle_duration_s=cycle, breathing=breathing,
-                     water=str(water.resolve()) if water else None)
+                     water=str(water.resolve()) if water else None, joint_set=joint_set,
+                     lungs_preset=lungs)
     try:
         result = with_progress(f"sweep {kind} ({len(vals)} runs)", lambda progress: run_sweep(
             spec, out, backend=backend, workers=workers, address=address, progress=progress),
@@ -139,6 +153,8 @@ def optimize(
     popsize: Annotated[int | None, typer.Option(
         "--popsize", help="Candidates a generation [default: CMA-ES's, 4 + 3 ln n].")] = None,
     fluid: FluidOpt = None,
+    joint_set: JointSetOpt = None,
+    lungs: LungsOpt = None,
     backend: BackendOpt = "local",
     workers: WorkersOpt = None,
     address: AddressOpt = None,
@@ -151,7 +167,8 @@ def optimize(
 
     spec = OptimizeSpec(style, objective, tuple(p.strip() for p in params.split(",")),
                         budget=budget, distance_m=distance, seed=seed, popsize=popsize,
-                        fluid_model=fluid.value if fluid else None)
+                        fluid_model=fluid.value if fluid else None, joint_set=joint_set,
+                        lungs_preset=lungs)
     result = with_progress(f"optimize {objective}", lambda progress: run(
         spec, out, backend=backend, workers=workers, address=address, progress=progress),
         quiet=as_json)

@@ -8,8 +8,15 @@ from typing import Annotated
 
 import typer
 
-from app.cli.options import (FluidOpt, JointSetOpt, JsonOpt, LungsOpt, SwimmerOpt, VoxelsOpt,
-                             WaterOpt)
+from app.cli.options import (
+    FluidOpt,
+    JointSetOpt,
+    JsonOpt,
+    LungsOpt,
+    SwimmerOpt,
+    VoxelsOpt,
+    WaterOpt,
+)
 from app.cli.output import emit, fmt, with_progress
 from common import configio
 from common.errors import StrokelabError

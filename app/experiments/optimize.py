@@ -60,6 +60,8 @@ class OptimizeSpec:
     seed: int = 1
     popsize: int | None = None
     fluid_model: str | None = None
+    joint_set: str | None = None  # of swimmer.yaml [default: the style's, or the swimmer's]
+    lungs_preset: str | None = None  # of swimmer.yaml [default: its lungs_preset]
 
 
 @dataclass
@@ -130,7 +132,9 @@ def parameters(spec: OptimizeSpec) -> tuple[list[Param], dict]:
     if spec.budget < 2:
         raise StrokelabError(f"--budget {spec.budget}: give at least 2 evaluations")
     data, _ = _style_data(spec.style)
-    body = body_for_style(SwimmerConfig.load(), spec.style)
+    swimmer = configio.override(SwimmerConfig.load(), "--joint-set", joint_set=spec.joint_set)
+    swimmer = configio.override(swimmer, "--lungs", lungs_preset=spec.lungs_preset)
+    body = body_for_style(swimmer, spec.style, spec.joint_set)
     style = load_style(spec.style, body)
     params: list[Param] = []
     if "cycle" in spec.params:
@@ -197,7 +201,8 @@ def _evaluate(ex, style_paths: list[Path], spec: OptimizeSpec) -> list[dict]:
 
     done: queue.Queue = queue.Queue()
     jobs = [ex.submit(swim_row, {"run": i, "style": str(p), "goal_distance_m": spec.distance_m,
-                                 "fluid_model": spec.fluid_model}, on_done=done.put)
+                                 "fluid_model": spec.fluid_model, "joint_set": spec.joint_set,
+                                 "lungs_preset": spec.lungs_preset}, on_done=done.put)
             for i, p in enumerate(style_paths)]
     for _ in jobs:
         next_done(done)

@@ -18,7 +18,8 @@ from common.progress import Progress
 # the run's parameters: the swept one and the others, as simulate was given them (None: the
 # default of the style or the water config) and as the swim used them
 PARAM_COLUMNS = ("run", "sweep", "value", "style", "goal_distance_m", "cycle_duration_s",
-                 "voxels_per_axis", "fluid_model", "breathing", "water")
+                 "voxels_per_axis", "fluid_model", "breathing", "water", "joint_set",
+                 "lungs_preset")
 # the figures of `strokelab simulate --json` (app/cli/swim.py SUMMARY_KEYS, less the parameters
 # above) and the time to the goal (the thesis' figures 5.3-5.6: time_s of a run that reached it)
 METRIC_COLUMNS = ("status", "error", "distance_m", "time_s", "reached_target", "stop_reason",
@@ -47,24 +48,30 @@ def water_path(water: str | None):
     return Path(water)
 
 
+def swim_config(params: dict[str, Any]):
+    """The :class:`sim.swim.SwimConfig` of a run's ``params`` (:data:`PARAM_COLUMNS`)."""
+    from sim.swim import SwimConfig
+
+    return SwimConfig(style=params["style"], distance_m=params["goal_distance_m"],
+                      cycle_duration_s=params.get("cycle_duration_s"),
+                      voxels_per_axis=params.get("voxels_per_axis"),
+                      fluid_model=params.get("fluid_model"), breathing=params.get("breathing"),
+                      water=water_path(params.get("water")), joint_set=params.get("joint_set"),
+                      lungs_preset=params.get("lungs_preset"))
+
+
 def swim_row(params: dict[str, Any], progress: Progress | None = None) -> dict[str, Any]:
     """Swim ``params`` (the :data:`PARAM_COLUMNS`; ``goal_distance_m`` metres down the lane)
     and return its row (:data:`COLUMNS`). A refused config or a diverged simulation is a
     ``failed`` row with the message; nothing is raised for them, so the sweep goes on."""
     from common.errors import StrokelabError
-    from sim.swim import SwimConfig, simulate
+    from sim.swim import simulate
 
     row = {c: params.get(c) for c in PARAM_COLUMNS}
     row.update({c: None for c in METRIC_COLUMNS + WALL_COLUMNS})
     wall = time.perf_counter()
     try:
-        config = SwimConfig(style=params["style"], distance_m=params["goal_distance_m"],
-                            cycle_duration_s=params.get("cycle_duration_s"),
-                            voxels_per_axis=params.get("voxels_per_axis"),
-                            fluid_model=params.get("fluid_model"),
-                            breathing=params.get("breathing"),
-                            water=water_path(params.get("water")))
-        traj = simulate(config, progress)
+        traj = simulate(swim_config(params), progress)
     except StrokelabError as e:
         row.update(status="failed", error=str(e), wall_s=time.perf_counter() - wall,
                    peak_rss_mb=_peak_rss_mb())
@@ -74,7 +81,7 @@ def swim_row(params: dict[str, Any], progress: Progress | None = None) -> dict[s
     row.update(
         cycle_duration_s=float(traj.metadata["cycle_duration_s"]),
         voxels_per_axis=int(s["voxels_per_axis"]), fluid_model=s["fluid_model"],
-        breathing=s["breathing"],
+        breathing=s["breathing"], joint_set=s["joint_set"], lungs_preset=s["lungs_preset"],
         **{k: s.get(k) for k in METRIC_COLUMNS if k in s},
         time_to_goal_s=float(s["time_s"]) if s["reached_target"] else None,
         realtime_factor=s["realtime_factor"],

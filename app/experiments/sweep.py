@@ -24,7 +24,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from app.experiments.runs import COLUMNS, WALL_COLUMNS, swim_row
+from app.experiments.runs import COLUMNS, WALL_COLUMNS, swim_config, swim_row
 from common.errors import StrokelabError
 from common.files import atomic_write_text
 from common.progress import Progress, report
@@ -52,6 +52,8 @@ class SweepSpec:
     breathing: str | None = None
     # a water config file, or a sample config's name (water_long) [default: water.yaml]
     water: str | None = None
+    joint_set: str | None = None  # of swimmer.yaml [default: the style's, or the swimmer's]
+    lungs_preset: str | None = None  # of swimmer.yaml [default: its lungs_preset]
 
     def runs(self) -> list[dict[str, Any]]:
         """The runs' parameters (:data:`app.experiments.runs.PARAM_COLUMNS`), in order."""
@@ -60,7 +62,8 @@ class SweepSpec:
         base = {"sweep": self.kind, "style": self.style, "goal_distance_m": self.distance_m,
                 "cycle_duration_s": self.cycle_duration_s,
                 "voxels_per_axis": self.voxels_per_axis, "fluid_model": self.fluid_model,
-                "breathing": self.breathing, "water": self.water}
+                "breathing": self.breathing, "water": self.water, "joint_set": self.joint_set,
+                "lungs_preset": self.lungs_preset}
         return [{**base, "run": i, "value": v, key: v} for i, v in enumerate(self.values)]
 
     def to_json(self) -> dict:
@@ -155,8 +158,7 @@ def check(spec: SweepSpec) -> None:
     is an error naming it."""
     import pydantic
 
-    from app.experiments.runs import water_path
-    from sim.swim import SwimConfig, check_swim
+    from sim.swim import check_swim
 
     if spec.kind not in KINDS:
         raise StrokelabError(f"sweep {spec.kind!r}: choose one of {', '.join(KINDS)}")
@@ -165,11 +167,7 @@ def check(spec: SweepSpec) -> None:
     for p in spec.runs():
         what = f"{spec.kind} {p['value']}"
         try:
-            check_swim(SwimConfig(style=p["style"], distance_m=p["goal_distance_m"],
-                                  cycle_duration_s=p["cycle_duration_s"],
-                                  voxels_per_axis=p["voxels_per_axis"],
-                                  fluid_model=p["fluid_model"], breathing=p["breathing"],
-                                  water=water_path(p["water"])))
+            check_swim(swim_config(p))
         except pydantic.ValidationError as e:
             first = e.errors()[0]
             raise StrokelabError(f"{what}: {'.'.join(map(str, first['loc']))}: "

@@ -1,12 +1,12 @@
 """The thesis' chapter 5, all of it (``strokelab sweep thesis``): speed and simulation rate
 against voxel resolution (figures 5.1, 5.2), time to the goal against the cycle duration for
 butterfly, front crawl and backstroke at 25 and 50 m (5.3-5.5), and the breathing patterns over
-100 m (5.6); each with today's drag law and with the thesis' own (``--fluid thesis``). Each is
-one sweep (:mod:`app.experiments.sweep`) in its own folder under ``out``, so an interrupted set
-resumes; then ``docs/experiments.md``'s tables are written from their rows.
-
-The thesis' joint set (Table 3.1) refuses today's styles (its shoulder stops short of the
-crawl's reach), so these run on the human joint set only; see docs/experiments.md.
+100 m (5.6). Each in three settings (:data:`SETTINGS`): today's drag law, the thesis' drag law
+(``--fluid thesis``), and the thesis' own swimmer: its drag law, joint set (Table 3.1) and lungs
+(610/710 kg/m^3) with the thesis' versions of the styles (sample_configs/styles/thesis/), which
+Table 3.1 admits (today's styles reach beyond its shoulder). Each is one sweep
+(:mod:`app.experiments.sweep`) in its own folder under ``out``, so an interrupted set resumes;
+then ``docs/experiments.md``'s tables are written from their rows.
 """
 
 from __future__ import annotations
@@ -28,7 +28,33 @@ BREATHING = {"butterfly": ("off", "butterfly_every_stroke", "butterfly_every_2nd
              "front_crawl": ("off", "crawl_every_2nd", "crawl_every_4th", "crawl_bilateral"),
              "backstroke": ("off", "backstroke_every_2nd", "backstroke_every_3rd"),
              "breaststroke": ("off", "breaststroke_every_stroke")}
-FLUIDS = ("surface", "thesis")
+
+
+@dataclass(frozen=True)
+class Setting:
+    """What the runs of one column swim with: ``name`` (their folder), the drag law, the
+    joint set and lungs preset (None: the defaults), and the style file of each stroke."""
+
+    name: str
+    fluid: str
+    joint_set: str | None = None
+    lungs_preset: str | None = None
+    styles_under: str = ""  # the styles' folder under sample_configs/styles ("": the shipped)
+
+    def style(self, stroke: str) -> str:
+        return f"{self.styles_under}/{stroke}" if self.styles_under else stroke
+
+    def strokes(self, strokes):
+        """The strokes of ``strokes`` this setting has a style for."""
+        from sim.style import styles_dir
+
+        return [s for s in strokes
+                if (styles_dir() / f"{self.style(s)}.yaml").exists()]
+
+
+SETTINGS = (Setting("surface", "surface"), Setting("thesis", "thesis"),
+            Setting("thesis_swimmer", "thesis", joint_set="thesis", lungs_preset="thesis",
+                    styles_under="thesis"))
 # docs/experiments.md: what follows this line is written by hand and kept when the tables are
 HAND_WRITTEN = "<!-- written by hand below: sweep thesis --docs keeps it -->"
 
@@ -61,20 +87,22 @@ def experiments(out: Path) -> list[Experiment]:
     long_water = "water_long"  # sample_configs/water_long.yaml by name: resumes anywhere
     out_dir = Path(out)
     out: list[Experiment] = []
-    for fluid in FLUIDS:
-        out.append(Experiment("5.1-5.2", f"{fluid}/voxels_front_crawl",
-                              SweepSpec("voxels", "front_crawl", VOXELS, 25.0, fluid)))
-        for style in CYCLE_STYLES:
+    for st in SETTINGS:
+        kw = {"joint_set": st.joint_set, "lungs_preset": st.lungs_preset}
+        if st.strokes(["front_crawl"]):
+            out.append(Experiment("5.1-5.2", f"{st.name}/voxels_front_crawl", SweepSpec(
+                "voxels", st.style("front_crawl"), VOXELS, 25.0, st.fluid, **kw)))
+        for style in st.strokes(CYCLE_STYLES):
             for dist in (25.0, 50.0):
                 out.append(Experiment(
                     {"butterfly": "5.3", "front_crawl": "5.4", "backstroke": "5.5"}[style],
-                    f"{fluid}/cycle_{style}_{dist:g}m",
-                    SweepSpec("cycle", style, CYCLES, dist, fluid, voxels_per_axis=9,
-                              water=long_water)))
-        for style, patterns in BREATHING.items():
-            out.append(Experiment("5.6", f"{fluid}/breathing_{style}_100m",
-                                  SweepSpec("breathing", style, patterns, 100.0, fluid,
-                                            water=long_water)))
+                    f"{st.name}/cycle_{style}_{dist:g}m",
+                    SweepSpec("cycle", st.style(style), CYCLES, dist, st.fluid,
+                              voxels_per_axis=9, water=long_water, **kw)))
+        for style in st.strokes(BREATHING):
+            out.append(Experiment("5.6", f"{st.name}/breathing_{style}_100m",
+                                  SweepSpec("breathing", st.style(style), BREATHING[style],
+                                            100.0, st.fluid, water=long_water, **kw)))
     # the thesis' proposal (5.2): gains that follow the cycle, against figure 5.3's sweep
     out.append(Experiment("5.3 (adaptive gains)", "surface/cycle_butterfly_adaptive_25m",
                           SweepSpec("cycle", str(adaptive_style(out_dir)), CYCLES, 25.0,
@@ -110,68 +138,86 @@ def _fmt(v, spec=".2f") -> str:
     return "–" if v is None else format(v, spec)
 
 
+LABEL = {"surface": "today's swimmer, surface law", "thesis": "today's swimmer, thesis law",
+         "thesis_swimmer": "the thesis' swimmer"}
+
+
 def write_docs(done: list[tuple[Experiment, SweepResult]], docs: Path) -> None:
     """docs/experiments.md from the sweeps' rows, with their plots copied beside it."""
     fig_dir = docs.parent / docs.stem
     fig_dir.mkdir(parents=True, exist_ok=True)
     by = {e.folder: (e, r) for e, r in done}
+    names = [st.name for st in SETTINGS]
     lines = [
         "# The thesis' experiments (chapter 5), run again",
         "",
         "Written by `strokelab sweep thesis --out OUT --docs docs/experiments.md` from the rows "
         "of its sweeps (each a `results.csv` under OUT; the plots are copied to "
-        f"`{fig_dir.name}/`). Every run is one simulation from the start down the lane; "
-        "`surface` is today's drag law, `thesis` the thesis' own (docs/physics.md). The thesis' "
-        "joint set (Table 3.1) refuses today's styles, so every run uses the human joint set.",
+        f"`{fig_dir.name}/`). Every run is one simulation from the start down the lane, in "
+        "three settings: today's swimmer (human joint set and float, the shipped styles) with "
+        "today's drag law (`surface`) and with the thesis' (`thesis`, docs/physics.md); and the "
+        "thesis' swimmer (`thesis_swimmer`: the thesis' drag law, joint set (Table 3.1) and "
+        "lungs (610/710 kg/m³), swimming the thesis' versions of the styles, "
+        "sample_configs/styles/thesis/: `--joint-set thesis --fluid thesis --lungs thesis`).",
         "",
     ]
     # 5.1-5.2
+    vox = {n: by[f"{n}/voxels_front_crawl"][1] for n in names
+           if f"{n}/voxels_front_crawl" in by}
     lines += ["## Voxel resolution (figures 5.1, 5.2): front crawl, 25 m", "",
-              "| voxels per axis | " + " | ".join(f"speed m/s ({f})" for f in FLUIDS) + " | "
-              + " | ".join(f"steps/s ({f})" for f in FLUIDS) + " |",
-              "|---|" + "---|" * (2 * len(FLUIDS))]
-    vox = {f: by[f"{f}/voxels_front_crawl"][1] for f in FLUIDS}
+              "| voxels per axis | " + " | ".join(f"speed m/s ({n})" for n in vox) + " | "
+              + " | ".join(f"steps/s ({n})" for n in vox) + " |",
+              "|---|" + "---|" * (2 * len(vox))]
     for i, n in enumerate(VOXELS):
-        cells = [_fmt(_f(vox[f].rows[i], "mean_speed_mps"), ".3f") for f in FLUIDS]
-        cells += [_fmt(_f(vox[f].rows[i], "steps_per_s"), ".0f") for f in FLUIDS]
+        cells = [_fmt(_f(r.rows[i], "mean_speed_mps"), ".3f") for r in vox.values()]
+        cells += [_fmt(_f(r.rows[i], "steps_per_s"), ".0f") for r in vox.values()]
         lines.append(f"| {n} | " + " | ".join(cells) + " |")
-    plateau = {f: vox[f].summary.get("speed_plateau_voxels") for f in FLUIDS}
+
     def on(p):
         return f"from {p} voxels per axis on" if p is not None else "nowhere in this range"
 
-    lines += ["", f"Speed gains stay under 1% {on(plateau['surface'])} (surface law) and "
-                  f"{on(plateau['thesis'])} (thesis law); the thesis: "
+    plateaus = "; ".join(f"{on(r.summary.get('speed_plateau_voxels'))} ({n})"
+                         for n, r in vox.items())
+    lines += ["", f"Speed gains stay under 1% {plateaus}; the thesis: "
                   f"{THESIS_VOXELS['speed_plateau']}. The thesis' frame rate fell below 30 fps "
                   f"above {THESIS_VOXELS['realtime_max']} voxels (Unity, rendering included); "
                   "here the physics alone runs at the steps per second above (one core, "
                   "timestep 0.01 s: 100 steps/s is real time).", ""]
-    for f in FLUIDS:
+    for n, r in vox.items():
         for png in ("speed.png", "realtime.png"):
-            _copy(vox[f].out / png, fig_dir / f"voxels_{f}_{png}")
-        lines.append(f"![speed, {f}]({fig_dir.name}/voxels_{f}_speed.png)")
+            _copy(r.out / png, fig_dir / f"voxels_{n}_{png}")
+        lines.append(f"![speed, {n}]({fig_dir.name}/voxels_{n}_speed.png)")
     lines.append("")
     # 5.3-5.5
     lines += ["## Cycle duration (figures 5.3-5.5): the fastest cycle to the goal, 9 voxels",
-              "", "| style | distance | surface law: fastest cycle s (time s) | thesis law: "
-              "fastest cycle s (time s) | the thesis | failed runs (surface / thesis) |",
-              "|---|---|---|---|---|---|"]
+              "", "| style | distance | " + " | ".join(
+                  f"{n}: fastest cycle s (time s)" for n in names)
+              + " | the thesis | failed runs (" + " / ".join(names) + ") |",
+              "|---|---|" + "---|" * len(names) + "---|---|"]
     for style in CYCLE_STYLES:
         for dist in (25.0, 50.0):
-            cells = []
-            fails = []
-            for f in FLUIDS:
-                _, r = by[f"{f}/cycle_{style}_{dist:g}m"]
-                s = r.summary
+            cells, fails = [], []
+            for n in names:
+                key = f"{n}/cycle_{style}_{dist:g}m"
+                if key not in by:
+                    cells.append("–")
+                    fails.append("–")
+                    continue
+                s = by[key][1].summary
                 cells.append(f"{_fmt(s.get('best_value'), 'g')} "
                              f"({_fmt(s.get('best_time_to_goal_s'))})")
                 fails.append(str(len(s["failed"])))
-                _copy(r.out / "time.png", fig_dir / f"cycle_{style}_{dist:g}m_{f}.png")
+                _copy(by[key][1].out / "time.png",
+                      fig_dir / f"cycle_{style}_{dist:g}m_{n}.png")
             th = THESIS_CYCLE_S[style]
-            lines.append(f"| {style} | {dist:g} m | {cells[0]} | {cells[1]} | "
+            lines.append(f"| {style} | {dist:g} m | {' | '.join(cells)} | "
                          f"{th[0]:g}-{th[1]:g} s | {' / '.join(fails)} |")
     lines.append("")
     for style in CYCLE_STYLES:
-        lines.append(f"![{style}, 25 m]({fig_dir.name}/cycle_{style}_25m_surface.png)")
+        for n in ("surface", "thesis_swimmer"):
+            if f"{n}/cycle_{style}_25m" in by:
+                lines.append(f"![{style}, 25 m, {LABEL[n]}]"
+                             f"({fig_dir.name}/cycle_{style}_25m_{n}.png)")
     lines.append("")
     # adaptive gains
     plain = by["surface/cycle_butterfly_25m"][1]
@@ -190,12 +236,13 @@ def write_docs(done: list[tuple[Experiment, SweepResult]], docs: Path) -> None:
                   f"{_fmt(adapt.summary.get('best_value'), 'g')} s with adaptive gains.", ""]
     # 5.6
     lines += ["## Breathing patterns over 100 m (figure 5.6)", "",
-              "| style | pattern | time s (surface) | time s (thesis) |", "|---|---|---|---|"]
+              "| style | pattern | " + " | ".join(f"time s ({n})" for n in names) + " |",
+              "|---|---|" + "---|" * len(names)]
     for style, patterns in BREATHING.items():
         for i, p in enumerate(patterns):
-            cells = [_fmt(_f(by[f"{f}/breathing_{style}_100m"][1].rows[i], "time_to_goal_s"))
-                     for f in FLUIDS]
-            lines.append(f"| {style} | {p} | {cells[0]} | {cells[1]} |")
+            cells = [_fmt(_f(by[k][1].rows[i], "time_to_goal_s")) if k in by else "–"
+                     for k in (f"{n}/breathing_{style}_100m" for n in names)]
+            lines.append(f"| {style} | {p} | {' | '.join(cells)} |")
     lines.append("")
     text = "\n".join(lines) + "\n"
     if docs.exists():  # the discussion written by hand below the marker is kept

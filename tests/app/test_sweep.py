@@ -242,9 +242,16 @@ def test_the_thesis_set_covers_chapter_5_and_simulate_accepts_every_run(tmp_path
                                         "5.3 (adaptive gains)"}
     assert {e.spec.fluid_model for e in exps} == {"surface", "thesis"}
     assert len({e.folder for e in exps}) == len(exps)
+    # the thesis' own swimmer: its drag law, joint set and lungs, with its styles
+    own = [e.spec for e in exps if e.folder.startswith("thesis_swimmer/")]
+    assert {(s.fluid_model, s.joint_set, s.lungs_preset) for s in own} == {
+        ("thesis", "thesis", "thesis")}
+    assert {s.style for s in own if s.kind == "cycle"} == {
+        "thesis/butterfly", "thesis/front_crawl", "thesis/backstroke"}
     for e in exps:
         check(e.spec)  # raises with the value simulate would refuse
-    cyc = [e.spec for e in exps if e.spec.kind == "cycle" and "adaptive" not in e.folder]
+    cyc = [e.spec for e in exps if e.spec.kind == "cycle" and "adaptive" not in e.folder
+           and e.spec.joint_set is None]
     assert {(s.style, s.distance_m) for s in cyc} == {
         (st, d) for st in ("butterfly", "front_crawl", "backstroke") for d in (25.0, 50.0)}
     assert all(s.voxels_per_axis == 9 for s in cyc)  # the thesis' resolution for these
