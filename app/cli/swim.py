@@ -95,14 +95,19 @@ def float_(
     fluid: FluidOpt = None,
     swimmer: SwimmerOpt = None,
     water: WaterOpt = None,
+    lungs: LungsOpt = None,
+    pose: Annotated[str, typer.Option(
+        "--pose", help="The pose held: a pose of sample_configs/poses.yaml (relaxed, "
+                       "streamline, ...).")] = "relaxed",
     as_json: JsonOpt = False,
 ) -> None:
-    """Drop the relaxed swimmer into the pool and report where it floats."""
+    """Drop the swimmer into the pool, holding a pose, and report where it floats."""
     from sim.body import build_body
     from sim.floating import float_swimmer
 
     s, w = _configs(swimmer, water, voxels, fluid)
-    r = float_swimmer(build_body(s), w, seconds)
+    s = configio.override(s, "--lungs", lungs_preset=lungs)
+    r = float_swimmer(build_body(s), w, seconds, pose=pose)
     emit(r.to_dict(), FLOAT_KEYS, as_json, lambda d: (
         f"float ({d['fluid_model']} drag, {d['voxels_per_axis']} voxels/axis, {seconds:g} s): "
         f"draft {d['draft_m']:.3f} m, centre of mass at {d['equilibrium_height_m']:+.3f} m, "

@@ -40,10 +40,15 @@ def test_body_is_the_elite_swimmer(body):
     span = 2 * (shoulder[1] + reach)
     assert 1.93 + 0.05 <= span <= 1.93 + 0.15
     # every box holds about the volume its mass and density give (the look matches buoyancy);
-    # the torso's box sits between its inhaled and exhaled volumes
+    # the torso's box keeps the thesis' size (between its volumes with the thesis' lungs,
+    # 610-710 kg/m^3: its drag faces and look); with the human lungs (810-885) it holds
+    # 1.19-1.30 times its buoyant volume (docs/physics.md)
+    segment, inhaled, exhaled = body.lungs
     for seg in body.segments:
         if seg.name == "torso":
             assert seg.mass_kg / 710 < seg.box_volume_m3 < seg.mass_kg / 610
+            assert 1.15 < seg.box_volume_m3 / (seg.mass_kg / inhaled) < seg.box_volume_m3 / (
+                seg.mass_kg / exhaled) < 1.35
         else:
             assert seg.box_volume_m3 == pytest.approx(seg.volume_m3, rel=0.12), seg.name
 
