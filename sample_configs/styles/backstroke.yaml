@@ -41,7 +41,7 @@
 # 1.44 m/s but its hand was out of the water for only ~13-15% of a cycle, too short for the event
 # detector's dwell (15% of the period), so one cycle had no exit: 0.04 of the cycle added to the 'exit continued'
 # key-pose's (the arm starting up out of the water) share taken from the push, then CMA-ES
-# (popsize 10, sigma 0.15, 70 evaluations, each target within 10 deg of that start and the joint
+# (popsize 10, sigma 0.15, 80 evaluations, each target within 10 deg of that start and the joint
 # range) on 25 m swims, score = speed with penalties for errors of the kinematics measures,
 # labels more than 6% of a cycle off, the hand out of the water less than 20% of a cycle in any
 # cycle, roll asymmetry, kicks other than 6, speed cv over 0.16, elbow at the deepest hand over

@@ -34,7 +34,7 @@
 # kg/m^3 torso): 1.63 m/s. Retuned for the human float (810/885 kg/m^3 torso, whole body 955/990),
 # where that stroke swam 1.52 m/s, its exit label 8% (largest 10%) of a cycle ahead of the hands,
 # and the knee +40 edit of tests/sim/test_steering.py somersaulted: the labels re-placed as above,
-# then CMA-ES (popsize 10, sigma 0.15 then 0.12, about 380 evaluations in two runs, each target
+# then CMA-ES (popsize 10, sigma 0.15 then 0.12, about 220 evaluations in two runs, each target
 # within 15 deg of the run's start and the joint range) on 25 m swims, score = speed with penalties
 # for the labels (more than 6% of a cycle off), kicks other than 2, elbow at the deepest hands
 # outside 95-135, toe range outside 0.38-0.57 m, speed cv under 0.21, stroke rate over 62/min,
