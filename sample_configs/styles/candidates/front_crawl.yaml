@@ -1,8 +1,9 @@
 # NOT the shipped reference (issue 11): the front crawl re-posed on the ball shoulder, kept here
-# until the comparison copes with it. It meets every crawl target of tests/sim/test_kinematics.py
-# but the trunk incline, and swims 1.14 m/s at 25 m; from the deck camera its rolled stroke breaks
-# the analysis (classed as butterfly or breaststroke, the far arm hidden, no faults found) and the
-# placement fits (docs/swimming.md, "Against published kinematics"). Try it with
+# until the comparison copes with it. It meets every crawl target of tests/sim/test_kinematics.py,
+# the trunk incline among them, and swims 1.24 m/s at 25 m at the human float (lungs_preset
+# human); from the deck camera its rolled stroke breaks the analysis (classed as butterfly or
+# breaststroke, the far arm hidden, no faults found) and the placement fits (docs/swimming.md,
+# "Against published kinematics"). Try it with
 #   strokelab simulate --style sample_configs/styles/candidates/front_crawl.yaml
 #   strokelab kinematics --style sample_configs/styles/candidates/front_crawl.yaml
 #
@@ -13,13 +14,16 @@
 # between them, so the recovery no longer swings the straight arm out through the gimbal pole.
 # A six-beat kick on the legs' own clock (legs: per_cycle 3, the right leg half a leg cycle
 # behind: three downbeats of each leg per arm cycle, the legs in opposition).
+# The head is held down, looking at the bottom (neck flexion 41 deg in every key-pose), and the
+# waist a little flexed (17.5 deg): with the kick they keep the trunk near level at the human
+# float, where the dense legs tip it head up (Maglischo 2003 ch. 14, body position).
 #
 # Sources for the poses and their timing:
 # - Maglischo, E. W. (2003), Swimming Fastest, ch. 7 "Front crawl": entry in front of the
 #   shoulder, the arm extending forward, downsweep to the catch, insweep under the chest with the
 #   elbow bent (the high-elbow pull), upsweep (push) back past the thigh, release with the elbow
 #   first, a recovery with the elbow high and the hand below it and close to the body; the
-#   six-beat kick.
+#   six-beat kick; ch. 14, body position: the body near horizontal, the head in line.
 # - Chollet, D., Chalies, S., Chatard, J. C. (2000), A new index of coordination for the crawl,
 #   Int J Sports Med 21:54-59: the four arm phases (entry and catch, pull, push, recovery) the
 #   comparison uses, their shares (elite sprint about 35/22/14/28 % of the cycle) and the index
@@ -34,45 +38,56 @@
 # key-pose's target; the arm lags its targets (the servos), so what the hand does is in the
 # measured figures, not in these directions.
 # Tuned: a hand-posed start (directions from the sources solved to angles by least squares on
-# the forward kinematics), then CMA-ES (the cma package; sigma 0.2, 0.15, then 0.12 in a space
-# normalised per parameter, popsize 12, about 1040 evaluations in all) over every key-pose's
-# shoulder, elbow, waist rotation and body_roll targets, the shares, the legs' clock, the waist
-# flexion, the cycle and the shoulder and elbow gains; score = speed minus penalties for each
-# issue 11 target missed (app/analysis/kinematics.py) and for weak steering (the identified turn
-# rates, and a swim to (10, 10) m that must reach it), an unreached or missed swim scoring
-# worst; on 25 m swims. The elbow target in pull and push is kept at most 108
-# (tests/app/test_analyze.py bends it 40 more).
-# Measured at 25 m (surface drag, v = 8, 610/710 kg/m^3 torso; strokelab kinematics): 1.14 m/s,
-# reached; elbow at the deepest hand 120.6 deg (target 90-130); recovery with the elbow above
-# the hand 94.4% of it (target >= 70), the hand at most 0.41 m from the midline (<= 0.6);
-# shoulder roll +41.5 / -44.3 deg, hips +25.9 / -25.5; 6 kicks every cycle; arm phases
-# entry+catch / pull / push / recovery 31.1 / 25.8 / 17.2 / 25.9 % (published 35/22/14/28);
-# index of coordination -6.9% (target -20 to 0); key-pose labels against the hand: entry -2.3
-# (4.0), exit +3.7 (5.7) (% of a cycle, median (largest); target within 8); trunk incline 10.1
-# deg head up (target within 8: missed); 16.1% of the body above water.
+# the forward kinematics), then CMA-ES (the cma package; popsize 12, in a space normalised per
+# parameter) at the old float (sigma 0.2, 0.15, 0.12; about 1040 evaluations), then again at the
+# human float from that result with the head and waist added (neck flexion and waist flexion
+# targets, the same in every key-pose; sigma 0.15, then 0.1; 1370 evaluations) over every key-
+# pose's shoulder, elbow, waist rotation and body_roll targets, the shares, the legs' clock, the
+# waist and neck flexion, the cycle and the shoulder and elbow gains; score = 1.5 x speed minus
+# penalties for each issue 11 target missed (app/analysis/kinematics.py), the trunk incline
+# beyond 6 deg among them, and for weak steering (the identified turn rates, and a swim to (10,
+# 10) m that must reach it), an unreached or missed swim scoring worst; on 25 m swims. The elbow
+# target in pull and push is kept at most 108 (tests/app/test_analyze.py bends it 40 more).
+# Measured at 25 m (surface drag, v = 8, the human float: torso 810/885 kg/m^3, whole body
+# 955/990; strokelab kinematics): 1.24 m/s, reached; elbow at the deepest hand 124.3 deg (target
+# 90-130); recovery with the elbow above the hand 79.5% of it (target >= 70), the hand at most
+# 0.49 m from the midline (<= 0.6); shoulder roll +43.3 / -44.5 deg, hips +27.0 / -32.5; 6 kicks
+# every cycle; arm phases entry+catch / pull / push / recovery 32.4 / 15.6 / 20.7 / 31.2 %
+# (published 35/22/14/28); index of coordination -14.7% (target -20 to 0); key-pose labels
+# against the hand: entry +0.4 (0.8), exit +0.3 (1.5) (% of a cycle, median (largest); target
+# within 8); trunk incline 5.3 deg head up (target within 8); 9.9% of the body above water. At
+# the old float (--lungs thesis, 610/710 kg/m^3 torso) the crawl tuned for it swam 1.14 m/s with
+# the trunk 10.1 deg head up.
 # What a coach will still see that is not right:
-# - the body floats high (about 16% above water, the 610/710 kg/m^3 torso) and the trunk is
-#   inclined about 10 degrees head up (target within 8: missed);
+# - the trunk is near level (about 5 degrees head up) only with the head held down hard (neck
+#   flexion target 41, the chin toward the chest, where an elite swimmer keeps the head in line
+#   and looks down and a little forward) and the waist flexed (17.5, a slight pike); the body
+#   still floats high (about 10% above water at the human float, against a few % published);
 # - the elbow bends in the insweep, not at the catch: the catch pose is straight-armed (elbow
-#   target 1; the optimiser found the straight downsweep faster), so the forearm is not yet
+#   target 0; the optimiser found the straight downsweep faster), so the forearm is not yet
 #   vertical early in the pull as in an elite high-elbow catch;
-# - the shoulder roll is at the low end of the published range (about 42 and 44), the hips
-#   roll about 26 each way, a little more than the 18-25 published;
-# - the push (17% of the cycle) is a little longer than Chollet's 14%, the entry and catch a
-#   little shorter (31 against 35);
-# - the kick is small (knee 8-33 deg) and is net drag in this fluid model.
-# - the cycle is 1.40 s (about 43 cycles/min), slower than the elite 45-55 (Craig & Pendergast
+# - the shoulder roll is at the low end of the published range (about 43 and 45), the hips
+#   roll about 27 and 33, more than the 18-25 published;
+# - the push (about 21% of the cycle) is longer than Chollet's 14%, the pull shorter (about 16
+#   against 22); the index of coordination (about -15) is more catch-up than the elite -10;
+# - the kick is from the hip with the knee almost still (knee 16-22 deg) and is net drag in this
+#   fluid model; its downbeat is the slower half of the leg cycle.
+# - the cycle is 1.27 s (about 47 cycles/min, within the elite 45-55 of Craig & Pendergast
 #   1979); the kick-to-arm timing was left to the optimiser, not set to Maglischo's.
+# Steering: it holds the line at 25 and 45 m (at most 0.50 m off) and reaches (10, 10) m, but of
+# tests/sim/test_steering.py's five crawl edits applied to this file only two (elbow +40, ankle
+# -40) still reach 25 m (the test asks four): knee +40 and hip +30 stray 1 m off the line in the
+# first 5 s, shoulder abduction +30 rolls over.
 #
-# Gains: the shoulder's servo at 0.341 of its default, which lowers its damping (kp dt
+# Gains: the shoulder's servo at 0.366 of its default, which lowers its damping (kp dt
 # of the stable PD, docs/swimming.md "Servo speed") so that the arm can recover fast enough.
 # Breathing: every second stroke (Table 4.1 pattern).
 ball_joints: [shoulder]
 orientation: prone
-cycle_duration_s: 1.3996
+cycle_duration_s: 1.2667
 alternate: true
 breathing: crawl_every_2nd
-gain_scale: {shoulder: 0.341, elbow: 0.37, waist: 1.0}
+gain_scale: {shoulder: 0.366, elbow: 0.223, waist: 1.0}
 # The comparison's phases (app/analysis, docs/analysis.md): each starts at a kinematic event of
 # the arm, found on the observed and the reference keypoints alike; Chollet et al. (2000).
 analysis_phases:
@@ -81,62 +96,62 @@ analysis_phases:
 - {name: push, starts: under_shoulder}
 - {name: recovery, starts: exit}
 key_poses:
-  # entry: the hand goes in ahead of the shoulder and the arm extends forward (upper arm (0.97,
-  # 0.23, 0.09), forearm (0.95, -0.16, -0.25)); the shoulders roll toward this arm; pelvis roll
-  # -14, waist rotation -39
+  # entry: the hand goes in ahead of the shoulder and the arm extends forward (upper arm (0.89,
+  # 0.44, 0.10), forearm (0.93, -0.27, -0.24)); the shoulders roll toward this arm; pelvis roll
+  # -7, waist rotation -22
   - phase: entry
-    share: 0.1715
-    body_roll: -13.6
-    targets: {l_shoulder_flexion: 5.3, l_shoulder_abduction: 166.8, l_shoulder_rotation: -47.2, l_elbow_flexion: 30.0, waist_rotation: -38.8, waist_flexion: 4.6}
-  # catch (downsweep): the straight arm presses down and forward (upper arm (0.88, 0.07, -0.48),
-  # forearm (0.87, 0.07, -0.49)); pelvis roll -19, waist rotation -23
+    share: 0.1777
+    body_roll: -6.6
+    targets: {l_shoulder_flexion: 6.7, l_shoulder_abduction: 154.1, l_shoulder_rotation: -61.2, l_elbow_flexion: 46.3, waist_rotation: -21.5, waist_flexion: 17.5, neck_flexion: 41.3}
+  # catch (downsweep): the arm presses down and forward (upper arm (0.99, 0.00, 0.13), forearm
+  # (0.99, 0.00, 0.13), elbow flexion target 0); pelvis roll +0, waist rotation -11
   - phase: catch
-    share: 0.1576
-    body_roll: -18.6
-    targets: {l_shoulder_flexion: -28.6, l_shoulder_abduction: 175.9, l_shoulder_rotation: 5.2, l_elbow_flexion: 0.8, waist_rotation: -23.2, waist_flexion: 4.6}
-  # pull (insweep): upper arm down and back (-0.40, 0.31, -0.86), forearm in under the chest
-  # (0.60, -0.78, -0.20), humeral internal rotation at its limit (70) and the elbow bent (flexion
-  # target 108): the elbow bends to its included angle at the deepest hand here; pelvis roll -18,
-  # waist rotation -3
+    share: 0.1382
+    body_roll: 0.0
+    targets: {l_shoulder_flexion: 7.5, l_shoulder_abduction: 180.0, l_shoulder_rotation: 30.5, l_elbow_flexion: 0.0, waist_rotation: -11.2, waist_flexion: 17.5, neck_flexion: 41.3}
+  # pull (insweep): upper arm down and back (-0.12, 0.71, -0.70), forearm in under the chest
+  # (0.85, -0.46, -0.24), humeral internal rotation 24 and the elbow bent (flexion target 105):
+  # the elbow bends to its included angle at the deepest hand here; pelvis roll -18, waist
+  # rotation +7
   - phase: pull
-    share: 0.1539
-    body_roll: -18.0
-    targets: {l_shoulder_flexion: 65.1, l_shoulder_abduction: 17.8, l_shoulder_rotation: 48.9, l_elbow_flexion: 108.0, waist_rotation: -2.6, waist_flexion: 4.6}
-  # push (upsweep): the arm straightens back along the body (-0.96, -0.17, -0.20) and the hand
-  # pushes back past the thigh; pelvis roll -21, waist rotation +10
+    share: 0.1488
+    body_roll: -18.5
+    targets: {l_shoulder_flexion: 79.9, l_shoulder_abduction: 44.9, l_shoulder_rotation: 23.7, l_elbow_flexion: 105.1, waist_rotation: 7.1, waist_flexion: 17.5, neck_flexion: 41.3}
+  # push (upsweep): the arm straightens back along the body (-0.99, -0.09, -0.04) and the hand
+  # pushes back past the thigh; pelvis roll -10, waist rotation +12
   - phase: push
-    share: 0.1429
-    body_roll: -21.1
-    targets: {l_shoulder_flexion: 12.0, l_shoulder_abduction: -9.7, l_shoulder_rotation: 70.0, l_elbow_flexion: 0.0, waist_rotation: 10.4, waist_flexion: 4.6}
-  # exit (release): the elbow leads up and back (upper arm (-0.45, 0.44, 0.78)), the forearm still
-  # back (-0.91, -0.28, -0.32), elbow bent; the body rolls the other way, lifting this shoulder;
-  # pelvis roll +14, waist rotation +26
+    share: 0.2195
+    body_roll: -10.2
+    targets: {l_shoulder_flexion: 2.4, l_shoulder_abduction: -5.3, l_shoulder_rotation: 70.0, l_elbow_flexion: 0.0, waist_rotation: 11.8, waist_flexion: 17.5, neck_flexion: 41.3}
+  # exit (release): the elbow leads up and back (upper arm (-0.53, 0.30, 0.79)), the forearm
+  # still back (-0.44, -0.90, 0.04), elbow bent; the body rolls the other way, lifting this
+  # shoulder; pelvis roll +15, waist rotation +32
   - phase: exit
-    share: 0.1165
-    body_roll: 13.9
-    targets: {l_shoulder_flexion: -60.0, l_shoulder_abduction: 26.0, l_shoulder_rotation: 19.1, l_elbow_flexion: 87.8, waist_rotation: 26.0, waist_flexion: 4.6}
-  # recovery: elbow high, the upper arm pointing up (-0.19, 0.00, 0.98), the forearm folded
-  # forward (0.93, -0.06, -0.37) (elbow flexion target 123): the hand carried low and close to the
-  # body; pelvis roll +39, waist rotation +23
+    share: 0.0465
+    body_roll: 14.9
+    targets: {l_shoulder_flexion: -56.4, l_shoulder_abduction: 17.5, l_shoulder_rotation: 70.0, l_elbow_flexion: 90.2, waist_rotation: 32.0, waist_flexion: 17.5, neck_flexion: 41.3}
+  # recovery: elbow high, the upper arm pointing up (-0.60, 0.38, 0.70), the forearm folded
+  # forward (0.89, -0.38, 0.27) (elbow flexion target 119): the hand carried low and close to
+  # the body; pelvis roll +49, waist rotation +0
   - phase: recovery
-    share: 0.1309
-    body_roll: 39.1
-    targets: {l_shoulder_flexion: 100.9, l_shoulder_abduction: 180.0, l_shoulder_rotation: -3.9, l_elbow_flexion: 122.7, waist_rotation: 23.2, waist_flexion: 4.6}
-  # recovery: the upper arm swings forward and out (0.85, 0.51, 0.09), the forearm down and in
-  # toward the entry (0.42, -0.32, -0.85); pelvis roll +22, waist rotation +2
+    share: 0.0914
+    body_roll: 48.8
+    targets: {l_shoulder_flexion: 130.5, l_shoulder_abduction: 157.4, l_shoulder_rotation: -13.8, l_elbow_flexion: 119.3, waist_rotation: 0.1, waist_flexion: 17.5, neck_flexion: 41.3}
+  # recovery: the upper arm swings forward and out (0.71, 0.62, 0.34), the forearm down and in
+  # toward the entry (0.96, 0.24, -0.15); pelvis roll +16, waist rotation +8
   - phase: recovery
-    share: 0.1267
-    body_roll: 22.5
-    targets: {l_shoulder_flexion: 6.1, l_shoulder_abduction: 149.1, l_shoulder_rotation: -26.3, l_elbow_flexion: 83.2, waist_rotation: 2.4, waist_flexion: 4.6}
+    share: 0.1779
+    body_roll: 16.4
+    targets: {l_shoulder_flexion: 25.7, l_shoulder_abduction: 141.8, l_shoulder_rotation: -28.6, l_elbow_flexion: 39.0, waist_rotation: 8.2, waist_flexion: 17.5, neck_flexion: 41.3}
 legs:
   per_cycle: 3
   key_poses:
     # upbeat: the hip extends, the knee bends, the foot pointed
     - phase: upbeat
-      share: 0.4242
-      targets: {l_hip_flexion: -10.8, l_knee_flexion: 33.3, l_ankle_plantarflexion: 61.6}
+      share: 0.3341
+      targets: {l_hip_flexion: -22.3, l_knee_flexion: 19.5, l_ankle_plantarflexion: 53.7}
     # kick (downbeat): the hip flexes and the knee straightens; modest amplitude (kicks are net
     # drag in the flat-plate law)
     - phase: kick
-      share: 0.5758
-      targets: {l_hip_flexion: 10.6, l_knee_flexion: 10.6, l_ankle_plantarflexion: 69.5}
+      share: 0.6659
+      targets: {l_hip_flexion: 10.1, l_knee_flexion: 18.8, l_ankle_plantarflexion: 69.8}
