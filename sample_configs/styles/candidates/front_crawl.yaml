@@ -41,13 +41,14 @@
 # the forward kinematics), then CMA-ES (the cma package; popsize 12, in a space normalised per
 # parameter) at the old float (sigma 0.2, 0.15, 0.12; about 1040 evaluations), then again at the
 # human float from that result with the head and waist added (neck flexion and waist flexion
-# targets, the same in every key-pose; sigma 0.15, 0.1, then 0.05 with the steering edits
-# scored too; 1640 evaluations) over every key-pose's shoulder, elbow, waist rotation and body_roll targets, the shares, the legs' clock, the
-# waist and neck flexion, the cycle and the shoulder and elbow gains; score = 1.5 x speed minus
-# penalties for each issue 11 target missed (app/analysis/kinematics.py), the trunk incline
-# beyond 6 deg among them, and for weak steering (the identified turn rates, and a swim to (10,
-# 10) m that must reach it), an unreached or missed swim scoring worst; on 25 m swims. The elbow
-# target in pull and push is kept at most 108 (tests/app/test_analyze.py bends it 40 more).
+# targets, the same in every key-pose; sigma 0.15, 0.1, then 0.05 with the steering edits scored
+# too; 1640 evaluations) over every key-pose's shoulder, elbow, waist rotation and body_roll
+# targets, the shares, the legs' clock, the waist and neck flexion, the cycle and the shoulder
+# and elbow gains; score = 1.5 x speed minus penalties for each issue 11 target missed
+# (app/analysis/kinematics.py), the trunk incline beyond 6 deg among them, and for weak steering
+# (the identified turn rates, and a swim to (10, 10) m that must reach it), an unreached or
+# missed swim scoring worst; on 25 m swims. The elbow target in pull and push is kept at most
+# 108 (tests/app/test_analyze.py bends it 40 more).
 # Measured at 25 m (surface drag, v = 8, the human float: torso 810/885 kg/m^3, whole body
 # 955/990; strokelab kinematics): 1.26 m/s, reached; elbow at the deepest hand 120.1 deg (target
 # 90-130); recovery with the elbow above the hand 81.0% of it (target >= 70), the hand at most
