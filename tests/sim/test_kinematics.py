@@ -6,11 +6,8 @@ keypoints, and its phase cutting), so the reference and the comparison agree on 
 ``strokelab kinematics`` prints the same figures as a table. Each range's published source is
 in the comment above its test (and in the measure's docstring).
 
-These targets do not hold yet for the shipped styles (straight-arm pulls, the arm swung out at
-90 degrees in the recovery, the body 15-20% above water). The targets not met are marked
-``NOT_YET``: an expected failure, strict, so that a target that starts to hold fails the suite
-until its mark is removed (the table of figures is in docs/swimming.md, "Against published
-kinematics").
+Every target holds for the shipped styles at the default (human) float; the table of figures
+is in docs/swimming.md, "Against published kinematics".
 """
 
 from __future__ import annotations
@@ -20,9 +17,6 @@ import pytest
 from app.analysis import kinematics as km
 
 STYLES = ("front_crawl", "backstroke", "butterfly", "breaststroke")
-# issue 11 is open: the styles are not yet rewritten for these targets
-NOT_YET = pytest.mark.xfail(strict=True, reason="issue 11: the shipped styles do not meet this "
-                                                "published target yet")
 # Speeds at 25 m before issue 11 (issue 11, Build 5): each style keeps at least 90% of them.
 SPEED_BEFORE = {"front_crawl": 1.04, "backstroke": 1.33, "butterfly": 0.92,
                 "breaststroke": 0.74}
@@ -54,7 +48,7 @@ def measure(swims, style: str, key: str):
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("style", "lo", "hi"), [
-    pytest.param("front_crawl", 90.0, 130.0, marks=NOT_YET),
+    ("front_crawl", 90.0, 130.0),
     ("butterfly", 90.0, 140.0)])
 def test_high_elbow_at_the_deepest_hand(swims, style, lo, hi):
     # Maglischo (2003) Swimming Fastest, ch. 7 (crawl) and ch. 9 (butterfly): a high-elbow
@@ -67,7 +61,6 @@ def test_high_elbow_at_the_deepest_hand(swims, style, lo, hi):
 
 
 @pytest.mark.slow
-@NOT_YET
 def test_crawl_recovers_with_the_elbow_above_the_hand(swims):
     # Maglischo (2003) ch. 7, the recovery: the elbow leads, high, the hand below it and close
     # to the body; issue 11's target: the elbow above the hand for at least 70% of the recovery.
@@ -77,7 +70,6 @@ def test_crawl_recovers_with_the_elbow_above_the_hand(swims):
 
 
 @pytest.mark.slow
-@NOT_YET
 def test_crawl_recovers_the_hand_close_to_the_body(swims):
     # Maglischo (2003) ch. 7: the hand carried close to the body in the recovery, not swung
     # wide; issue 11's target: within 0.6 m of the midline (the pelvis' line along the travel).
@@ -91,7 +83,6 @@ def test_crawl_recovers_the_hand_close_to_the_body(swims):
 
 
 @pytest.mark.slow
-@NOT_YET
 def test_crawl_rolls_the_shoulders_40_to_60_degrees_each_way(swims):
     # Psycharakis & Sanders (2010) Body roll in swimming: a review, J Sports Sci 28(3), and
     # Psycharakis & Sanders (2008) Med Sci Sports Exerc 40:2129 (200 m front crawl): shoulder
@@ -103,7 +94,6 @@ def test_crawl_rolls_the_shoulders_40_to_60_degrees_each_way(swims):
 
 
 @pytest.mark.slow
-@NOT_YET
 def test_crawl_rolls_the_shoulders_more_than_the_hips(swims):
     # Psycharakis & Sanders (2010): swimmers roll their shoulders significantly more than their
     # hips (hips about 18-25 degrees less; issue 11's table: hips +-18-25 against about +-50).
@@ -130,7 +120,7 @@ def test_backstroke_rolls_symmetrically(swims):
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("style", "kicks"), [
-    pytest.param("front_crawl", 6, marks=NOT_YET), ("butterfly", 2)])
+    ("front_crawl", 6), ("butterfly", 2)])
 def test_kicks_per_arm_cycle(swims, style, kicks):
     # Maglischo (2003) ch. 7: the six-beat kick is the usual front crawl kick (three downbeats
     # of each leg per arm cycle, the legs alternating); ch. 9 and Chollet et al. (2006) Int J
@@ -178,7 +168,6 @@ def test_breaststroke_glides_12_to_31_percent(swims):
 
 
 @pytest.mark.slow
-@NOT_YET
 def test_crawl_arm_phases_within_10_points_of_published(swims):
     # Chollet, Chalies & Chatard (2000) Int J Sports Med 21:54: entry and catch / pull / push /
     # recovery, the phases of the index of coordination; issue 11's figures 35/22/14/28 % of the
@@ -191,7 +180,6 @@ def test_crawl_arm_phases_within_10_points_of_published(swims):
 
 
 @pytest.mark.slow
-@NOT_YET
 def test_crawl_index_of_coordination_between_minus_20_and_0(swims):
     # Chollet, Chalies & Chatard (2000) Int J Sports Med 21:54: IdC, the lag from the end of
     # one arm's push to the start of the other's pull, % of the cycle (negative: catch-up);
@@ -204,8 +192,8 @@ def test_crawl_index_of_coordination_between_minus_20_and_0(swims):
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("style", "event"), [
-    pytest.param("front_crawl", "entry", marks=NOT_YET),
-    pytest.param("front_crawl", "exit", marks=NOT_YET),
+    ("front_crawl", "entry"),
+    ("front_crawl", "exit"),
     ("backstroke", "entry"), ("backstroke", "exit"),
     ("butterfly", "entry"), ("butterfly", "exit"),
     ("breaststroke", "sweep_start"), ("breaststroke", "kick")])
@@ -274,7 +262,6 @@ def test_whole_body_density_between_950_and_1000():
 
 
 @pytest.mark.slow
-@NOT_YET
 def test_crawl_trunk_within_8_degrees_of_level(swims):
     # Issue 11 (Build 4): the trunk near level in front crawl (Maglischo 2003 ch. 14: a
     # horizontal, streamlined body position), within 8 degrees.
@@ -292,36 +279,3 @@ def test_speed_at_least_90_percent_of_before(swims, style):
     speed = swims[style][0].metadata["summary"]["mean_speed_mps"]
     print(f"\n{style}: {speed:.2f} m/s (before issue 11: {SPEED_BEFORE[style]})")
     assert speed >= 0.9 * SPEED_BEFORE[style]
-
-
-# -- the re-posed crawl, not shipped yet ------------------------------------------------------
-
-
-@pytest.mark.slow
-def test_the_candidate_crawl_meets_the_crawl_targets_but_the_incline():
-    """sample_configs/styles/candidates/front_crawl.yaml (docs/swimming.md: kept until the
-    comparison copes with its roll): the crawl targets above, measured the same way."""
-    from common.paths import sample_configs_dir
-    from sim import SwimConfig, simulate
-
-    path = sample_configs_dir() / "styles" / "candidates" / "front_crawl.yaml"
-    tr = simulate(SwimConfig(style=str(path), distance_m=25.0))
-    s = tr.metadata["summary"]
-    assert s["reached_target"] and s["mean_speed_mps"] >= 0.9 * SPEED_BEFORE["front_crawl"]
-    fig = km.measure_all(tr)
-    assert not {"elbow_at_deepest", "recovery", "shoulder_roll", "hip_roll", "kicks_per_cycle",
-                "arm_phases", "index_of_coordination", "label_entry", "label_exit"} & set(
-        fig.errors), fig.errors
-    m = fig.measures
-    assert 90.0 <= m["elbow_at_deepest"].median <= 130.0
-    assert m["recovery"].elbow_above_hand.median >= 70.0
-    assert m["recovery"].hand_off_midline.median <= 0.6
-    sh, hp = m["shoulder_roll"], m["hip_roll"]
-    assert 40.0 <= sh.left_deg <= 60.0 and -60.0 <= sh.right_deg <= -40.0
-    assert sh.left_deg > hp.left_deg and sh.right_deg < hp.right_deg
-    assert min(m["kicks_per_cycle"].values) == max(m["kicks_per_cycle"].values) == 6
-    for got, want in zip(m["arm_phases"].mean_pct, (35.0, 22.0, 14.0, 28.0), strict=True):
-        assert abs(got - want) <= 10.0
-    assert -20.0 <= m["index_of_coordination"].mean <= 0.0
-    assert m["label_entry"].max_abs <= 0.08 and m["label_exit"].max_abs <= 0.08
-    assert m["trunk_incline"].mean > 8.0  # not yet: floats head up (NOT_YET above)
