@@ -2,13 +2,14 @@ joint_set: thesis
 # Butterfly, the thesis' version (thesis 3.2.2 Table 3.1, 3.4.1-3.4.3, 3.5, 5.1): both arms
 # together (alternate: false, unsided names), six arm key-poses (entry, catch, pull, push, exit,
 # recovery: the shipped butterfly's phase names) and two dolphin kicks per arm cycle on the legs'
-# clock (legs: per_cycle 2). Cycle ~1.45 s, near the thesis' best 1.45-1.55 s (5.1, Figure 5.3).
+# clock (legs: per_cycle 2). Cycle 1.45 s, within the thesis' best 1.45-1.55 s (5.1, Figure 5.3).
 # Breathing: every stroke (butterfly_every_stroke, as the shipped butterfly).
 # STATUS (not yet good enough): with --joint-set thesis --fluid thesis --lungs thesis it swims
 # ~0.23 m/s net and does NOT reach 25 m within the 100 s limit (0.25 m/s, swim.yaml
 # min_speed_mps): 22.9 m at 100 s in tuning. With the thesis' isotropic voxel drag (3.3.3) every
 # limb moving forward through the water costs as much as the pull gains; the recovery crosses the
-# water line with the arms out to the side (below).
+# water line with the arms out to the side (below). With the default float (human lungs) it rolls
+# over at 33 s; with the default fluid (surface drag) it stops at the wall (stop_reason wall) at 2.8 s.
 # Posed within the thesis' joint set (joint_set: thesis; swimmer.yaml `joint_sets: thesis`, the
 # thesis' Table 3.1, section 3.2.2): shoulder flexion [-90, 90] and abduction [-80, 160] only (no
 # humeral rotation, so no ball shoulder: ball_joints is not given), elbow 0-120, hip flexion

@@ -5,7 +5,7 @@ joint_set: thesis
 # the recovering side up so that the arm, which must pass straight out to the side (below), is
 # above the water on the way forward and below it on the way back. A flutter kick on the legs'
 # clock (legs: per_cycle 3, nearly flat after tuning: kicks are net drag in this drag law).
-# Cycle ~2.0-2.2 s, the thesis' best 2.05-2.15 s (5.1, Figure 5.4). Breathing every 2nd stroke
+# Cycle 2.015 s, just below the thesis' best 2.05-2.15 s (5.1, Figure 5.4). Breathing every 2nd stroke
 # (crawl_every_2nd, as the shipped crawl; Figure 3.7 inhales in the recovery).
 # Measured (--joint-set thesis --fluid thesis --lungs thesis): 25 m reached in 92.5 s, 50 m in
 # 188.8 s, 100 m in 381.2 s (water_long.yaml): 0.27 m/s net. NOT YET: with the default float
