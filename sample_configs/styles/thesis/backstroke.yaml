@@ -4,7 +4,8 @@ joint_set: thesis
 # backstroke's phase names), the right arm half a cycle behind (alternate: true); body_roll per
 # key-pose rolls the pulling side down so the straight arm sweeps out at depth and the recovering
 # arm passes its side-out position above the water. A flutter kick on the legs' clock (legs:
-# per_cycle 3). Cycle 1.91 s, just below the thesis' best 1.95-2.0 s (5.1, Figure 5.5). Breathing
+# per_cycle 3; after tuning its hip swings -7 to 81 degrees: far larger than a flutter kick, and
+# the tuned arm key-poses are not yet the textbook ones their phase names say). Cycle 1.91 s, just below the thesis' best 1.95-2.0 s (5.1, Figure 5.5). Breathing
 # backstroke_every_2nd, as the shipped backstroke.
 # Measured (--joint-set thesis --fluid thesis --lungs thesis): 25 m reached in 94.8 s, 50 m in
 # 193.8 s, 100 m in 392.4 s (water_long.yaml): 0.26 m/s net. NOT YET: with the default float
