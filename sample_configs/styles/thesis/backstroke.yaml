@@ -34,7 +34,7 @@ joint_set: thesis
 # and body_roll, the legs' targets and shares, the cycle (held near the thesis' optimum) and the
 # gain scales; first on 10 s swims scored by net speed, then on 25 m swims scored 25 / time
 # (reached) or by the distance made (not reached), all with --joint-set thesis --fluid thesis
-# --lungs thesis; scratch harness in /tmp/thstyles_lab (not part of the repository).
+# --lungs thesis (strokelab optimize does such a search).
 orientation: supine
 cycle_duration_s: 1.9123
 alternate: true
