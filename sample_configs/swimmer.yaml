@@ -20,9 +20,12 @@ height_m: 1.93
 mass_kg: 88.0
 # Which joint set of `joint_sets` below the model uses: `human` (default) or `thesis` (Table 3.1).
 joint_set: human
-# Which density of the lungs of `lungs.presets` below the body floats with: `human` (default: the
-# whole body 955 kg/m^3 inhaled, 990 exhaled) or `thesis` (610/710: the whole body 837/900).
-lungs_preset: human
+# Which density of the lungs of `lungs.presets` below the body floats with: `thesis` (610/710: the
+# whole body 837/900 kg/m^3, floating high) or `human` (the whole body 955 inhaled, 990 exhaled,
+# as a swimmer floats). The default is still the thesis': the shipped styles are posed at it, and
+# the set tuned at the human float (sample_configs/styles/human_float/, each file asking for
+# `human` itself) waits for the comparison to cope with its rolling crawl (docs/swimming.md).
+lungs_preset: thesis
 
 # Mass fractions: Clauser, McConville & Young (1969, AMRL-TR-69-70), percent of body mass:
 # head 7.3, trunk 50.7, upper arm 2.6, forearm 1.6, hand 0.7, thigh 10.3, calf 4.3, foot 1.5.

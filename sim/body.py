@@ -79,6 +79,7 @@ class Body:
     kv_per_kg: float = 0.0
     lungs: tuple[str, float, float] | None = None  # segment, inhaled and exhaled kg/m^3
     joint_set: str = ""
+    lungs_preset: str = ""  # the swimmer config's lungs preset the lungs' densities are from
     _by_name: dict[str, Segment] = field(default_factory=dict, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -199,7 +200,7 @@ def build_body(cfg: SwimmerConfig, joint_set: str | None = None) -> Body:
     return Body(
         segments=tuple(segments), keypoints=tuple(keypoints),
         kp_per_kg=cfg.control.kp_nm_per_rad_per_kg, kv_per_kg=cfg.control.kv_nms_per_rad_per_kg,
-        lungs=lungs, joint_set=set_name,
+        lungs=lungs, joint_set=set_name, lungs_preset=cfg.lungs_preset or "",
     )
 
 

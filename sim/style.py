@@ -114,6 +114,10 @@ class StyleConfig(Strict):
     # the swimmer config's own (the thesis' versions of the strokes: `thesis`); a swim's
     # --joint-set still overrides it
     joint_set: str | None = None
+    # the lungs preset (swimmer.yaml `lungs.presets`) the style was tuned at, when it is not
+    # the swimmer config's own (the float changes how a stroke swims: the styles tuned at the
+    # human float); a swim's --lungs still overrides it
+    lungs_preset: str | None = None
 
     def check(self) -> None:
         _check_shares(self.key_poses, ("key_poses",))
@@ -296,9 +300,11 @@ def _clocks(body: Body, cfg: StyleConfig, source) -> tuple[Clock, ...]:
 
 
 def body_for_style(swimmer: SwimmerConfig, name_or_path: str | Path,
-                   joint_set: str | None = None) -> Body:
+                   joint_set: str | None = None, lungs_preset: str | None = None) -> Body:
     """The body a style swims with: ``swimmer`` in ``joint_set`` (given: a swim's --joint-set;
-    else the style's own ``joint_set``; else the swimmer config's), with the joints the style
+    else the style's own ``joint_set``; else the swimmer config's) and with the lungs of
+    ``lungs_preset`` (given: a swim's --lungs; else the style's; else the swimmer config's),
+    with the joints the style
     names in ``ball_joints`` made ball joints (errors name the file and line: an unknown joint
     set or joint, or one the joint set does not give all three DOFs)."""
     path = style_path(name_or_path)
@@ -309,6 +315,12 @@ def body_for_style(swimmer: SwimmerConfig, name_or_path: str | Path,
             raise source.error(("joint_set",), f"unknown joint set {cfg.joint_set!r}; known: "
                                                f"{', '.join(swimmer.joint_sets)}")
         joint_set = cfg.joint_set
+    if lungs_preset is None and cfg.lungs_preset is not None:
+        lungs = swimmer.lungs.presets if swimmer.lungs is not None else {}
+        if cfg.lungs_preset not in lungs:
+            raise source.error(("lungs_preset",), f"unknown lungs preset {cfg.lungs_preset!r}; "
+                                                  f"known: {', '.join(lungs) or 'none'}")
+        swimmer = swimmer.model_copy(update={"lungs_preset": cfg.lungs_preset})
     if not cfg.ball_joints:
         return build_body(swimmer, joint_set)
     joints = dict(swimmer.joints)

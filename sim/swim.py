@@ -253,7 +253,7 @@ def _load_checked(config: SwimConfig):
                                   voxels_per_axis=config.voxels_per_axis)
     water_cfg = configio.override(water_cfg, "--fluid", fluid_model=config.fluid_model)
     settings = SwimSettings.load(config.settings)
-    body = body_for_style(swimmer_cfg, config.style, config.joint_set)
+    body = body_for_style(swimmer_cfg, config.style, config.joint_set, config.lungs_preset)
     style = load_style(config.style, body, config.cycle_duration_s)
     lo, hi = settings.cycle_range_s
     if not lo <= style.cycle_duration_s <= hi:
@@ -349,7 +349,7 @@ def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory
                         realtime_factor=world.data.time / max(wall, 1e-9))
     summary.update(voxels_per_axis=water_cfg.voxels_per_axis,
                    fluid_model=water_cfg.fluid_model, breathing=su.breathing.name,
-                   joint_set=su.body.joint_set, lungs_preset=su.swimmer_cfg.lungs_preset,
+                   joint_set=su.body.joint_set, lungs_preset=su.body.lungs_preset,
                    stop_reason=reason, stop_detail=detail, servo_work_j=work_j,
                    distance_per_kj=(summary["distance_m"] / (work_j / 1000.0)
                                     if work_j > 0 else None))

@@ -43,7 +43,8 @@ def test_body_is_the_elite_swimmer(body):
     # the torso's box keeps the thesis' size (between its volumes with the thesis' lungs,
     # 610-710 kg/m^3: its drag faces and look); with the human lungs (810-885) it holds
     # 1.19-1.30 times its buoyant volume (docs/physics.md)
-    segment, inhaled, exhaled = body.lungs
+    human = SwimmerConfig.load().lungs.presets["human"]
+    inhaled, exhaled = human.inhaled_density_kg_m3, human.exhaled_density_kg_m3
     for seg in body.segments:
         if seg.name == "torso":
             assert seg.mass_kg / 710 < seg.box_volume_m3 < seg.mass_kg / 610

@@ -1,4 +1,5 @@
 joint_set: thesis
+lungs_preset: thesis  # tuned with the thesis lungs (610/710 kg/m^3), its own setting
 # Butterfly, the thesis' version (thesis 3.2.2 Table 3.1, 3.4.1-3.4.3, 3.5, 5.1): both arms
 # together (alternate: false, unsided names), six arm key-poses (entry, catch, pull, push, exit,
 # recovery: the shipped butterfly's phase names) and two dolphin kicks per arm cycle on the legs'

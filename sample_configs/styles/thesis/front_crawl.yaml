@@ -1,4 +1,5 @@
 joint_set: thesis
+lungs_preset: thesis  # tuned with the thesis lungs (610/710 kg/m^3), its own setting
 # Front crawl, the thesis' version (thesis 3.2.2 Table 3.1, 3.4.1-3.4.3, 3.5, 5.1): six key-poses
 # of the left arm and the trunk (entry, catch, pull, push, exit, recovery: the shipped crawl's
 # phase names), the right arm half a cycle behind (alternate: true); body_roll per key-pose rolls
