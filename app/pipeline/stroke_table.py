@@ -133,6 +133,12 @@ def _labels_cell(fig: Figures) -> str:
     return "; ".join(parts)
 
 
+def _stroke(style: str) -> str:
+    """The stroke a style column is (``human_float/front_crawl``, a style file
+    ``.../front_crawl.yaml``: ``front_crawl``), for the rows shown for some strokes only."""
+    return Path(style).stem
+
+
 def markdown(figs: dict[str, Figures]) -> str:
     """The table (styles as columns, in issue 11's order), and notes for what failed."""
     styles = [s for s in STYLES if s in figs] + sorted(s for s in figs if s not in STYLES)
@@ -142,7 +148,7 @@ def markdown(figs: dict[str, Figures]) -> str:
         cells = []
         for s in styles:
             fig = figs[s]
-            if only is not None and s not in only:
+            if only is not None and _stroke(s) not in only:
                 cells.append("")
             elif key == "roll":
                 cells.append(_roll_cell(fig))
