@@ -154,8 +154,9 @@ def write_docs(done: list[tuple[Experiment, SweepResult]], docs: Path) -> None:
         "Written by `strokelab sweep thesis --out OUT --docs docs/experiments.md` from the rows "
         "of its sweeps (each a `results.csv` under OUT; the plots are copied to "
         f"`{fig_dir.name}/`). Every run is one simulation from the start down the lane, in "
-        "three settings: today's swimmer (human joint set and float, the shipped styles) with "
-        "today's drag law (`surface`) and with the thesis' (`thesis`, docs/physics.md); and the "
+        "three settings: today's swimmer (the human joint set, the default lungs preset, the "
+        "shipped styles) with today's drag law (`surface`) and with the thesis' (`thesis`, "
+        "docs/physics.md); and the "
         "thesis' swimmer (`thesis_swimmer`: the thesis' drag law, joint set (Table 3.1) and "
         "lungs (610/710 kg/m³), swimming the thesis' versions of the styles, "
         "sample_configs/styles/thesis/: `--joint-set thesis --fluid thesis --lungs thesis`).",
