@@ -83,7 +83,7 @@ SIMULATE_KEYS = {"style", "distance_m", "time_s", "reached_target", "stop_reason
                  "mean_speed_mps",
                  "speed_cv", "stroke_rate_cpm", "stroke_length_m", "cycles", "max_roll_deg",
                  "servo_work_j", "distance_per_kj", "realtime_factor", "voxels_per_axis",
-                 "fluid_model", "breathing"}
+                 "fluid_model", "breathing", "joint_set", "lungs_preset"}
 
 
 def test_simulate_json_has_exactly_the_keys_and_writes_the_trajectory(tmp_path, capsys):
@@ -120,3 +120,22 @@ def test_track_on_a_non_video_exits_2_through_main(tmp_path, capsys):
                  str(out)]) == 2
     assert capsys.readouterr().err.startswith("strokelab: error: ")
     assert not out.exists()
+
+
+def test_simulate_names_an_unknown_lungs_preset_and_a_joint_set_a_style_cannot_use(capsys):
+    assert main(["simulate", "--style", "butterfly", "--lungs", "nope", "--distance", "5"]) == 2
+    assert capsys.readouterr().err.strip() == (
+        "strokelab: error: --lungs: unknown lungs preset 'nope'; known: human, thesis")
+    assert main(["simulate", "--style", "butterfly", "--joint-set", "thesis"]) == 2
+    err = capsys.readouterr().err
+    assert "ball_joints.0: shoulder is a ball joint only with its three DOFs" in err, err
+    assert "joint set 'thesis' gives flexion, abduction" in err and "Traceback" not in err
+
+
+def test_a_style_asks_for_its_own_lungs_and_joint_set(capsys):
+    assert main(["simulate", "--style", "thesis/front_crawl", "--seconds", "2", "--json"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert (s["joint_set"], s["lungs_preset"]) == ("thesis", "thesis")
+    assert main(["simulate", "--style", "thesis/front_crawl", "--seconds", "2", "--lungs",
+                 "human", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["lungs_preset"] == "human"
