@@ -233,6 +233,12 @@ def available_styles() -> list[str]:
     return sorted(p.stem for p in styles_dir().glob("*.yaml"))
 
 
+def style_stroke(name_or_path: str | Path) -> str:
+    """The stroke a style is, by its name or its file's stem: ``front_crawl``,
+    ``human_float/front_crawl`` and ``.../front_crawl.yaml`` are all the front crawl."""
+    return Path(name_or_path).stem
+
+
 def style_path(name_or_path: str | Path) -> Path:
     """A style by name (``front_crawl``) or by path to a YAML file."""
     p = Path(name_or_path)
@@ -307,6 +313,8 @@ def body_for_style(swimmer: SwimmerConfig, name_or_path: str | Path,
     with the joints the style
     names in ``ball_joints`` made ball joints (errors name the file and line: an unknown joint
     set or joint, or one the joint set does not give all three DOFs)."""
+    swimmer = configio.override(swimmer, "--joint-set", joint_set=joint_set)
+    swimmer = configio.override(swimmer, "--lungs", lungs_preset=lungs_preset)
     path = style_path(name_or_path)
     data, source = configio.read_yaml(path)
     cfg = configio.validate(StyleConfig, data, source)

@@ -247,8 +247,6 @@ def _load_checked(config: SwimConfig):
     swimmer_cfg = SwimmerConfig.load(config.swimmer)
     if config.height_m is not None:
         swimmer_cfg = swimmer_cfg.scaled(config.height_m)
-    swimmer_cfg = configio.override(swimmer_cfg, "--joint-set", joint_set=config.joint_set)
-    swimmer_cfg = configio.override(swimmer_cfg, "--lungs", lungs_preset=config.lungs_preset)
     water_cfg = configio.override(WaterConfig.load(config.water), "--voxels",
                                   voxels_per_axis=config.voxels_per_axis)
     water_cfg = configio.override(water_cfg, "--fluid", fluid_model=config.fluid_model)

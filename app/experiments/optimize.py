@@ -132,9 +132,7 @@ def parameters(spec: OptimizeSpec) -> tuple[list[Param], dict]:
     if spec.budget < 2:
         raise StrokelabError(f"--budget {spec.budget}: give at least 2 evaluations")
     data, _ = _style_data(spec.style)
-    swimmer = configio.override(SwimmerConfig.load(), "--joint-set", joint_set=spec.joint_set)
-    swimmer = configio.override(swimmer, "--lungs", lungs_preset=spec.lungs_preset)
-    body = body_for_style(swimmer, spec.style, spec.joint_set, spec.lungs_preset)
+    body = body_for_style(SwimmerConfig.load(), spec.style, spec.joint_set, spec.lungs_preset)
     style = load_style(spec.style, body)
     params: list[Param] = []
     if "cycle" in spec.params:

@@ -20,14 +20,6 @@ THESIS_CYCLE_S = {"butterfly": (1.45, 1.55), "front_crawl": (2.05, 2.15),
 THESIS_VOXELS = {"speed_plateau": 8, "realtime_max": 10}  # figures 5.1 and 5.2
 PLATEAU_GAIN = 0.01  # the thesis' criterion: more voxels are not needed once speed gains < 1%
 
-
-def stroke_of(style: str) -> str:
-    """The stroke a style is, for the thesis' values: its name, or its file's stem
-    (``thesis/front_crawl`` and ``.../front_crawl.yaml`` are the front crawl)."""
-    from pathlib import Path
-
-    return Path(style).stem
-
 LABELS = {"voxels": "voxels per axis", "cycle": "cycle duration (s)",
           "breathing": "breathing pattern"}
 
@@ -57,7 +49,9 @@ def summarize(spec, rows: list[dict[str, str]]) -> dict[str, Any]:
         else:
             s.update(best_value=None, note="no run reached the goal")
         if spec.kind == "cycle":
-            s["thesis_best_cycle_s"] = THESIS_CYCLE_S.get(stroke_of(spec.style))
+            from sim.style import style_stroke
+
+            s["thesis_best_cycle_s"] = THESIS_CYCLE_S.get(style_stroke(spec.style))
     else:
         pts = sorted((float(r["value"]), _f(r, "mean_speed_mps")) for r in ok
                      if _f(r, "mean_speed_mps") is not None)
@@ -128,7 +122,9 @@ def write_outputs(spec, rows: list[dict[str, str]], out: Path) -> tuple[list[Pat
             ("steps_per_s", "physics steps per second"),
         ], f"Simulation rate against voxel resolution ({where})")))
     else:
-        band = THESIS_CYCLE_S.get(stroke_of(spec.style)) if spec.kind == "cycle" else None
+        from sim.style import style_stroke
+
+        band = THESIS_CYCLE_S.get(style_stroke(spec.style)) if spec.kind == "cycle" else None
         figs.append(("time.png", _figure(spec.kind, rows, [("time_to_goal_s", "time to goal (s)")],
                                          f"Time to the goal ({where})", band,
                                          "the thesis' fastest cycles")))

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from app.analysis.kinematics import Figures, measure_all
+from sim.style import style_stroke
 
 STYLES = ("front_crawl", "backstroke", "butterfly", "breaststroke")
 COLUMNS = {"front_crawl": "crawl", "backstroke": "back", "butterfly": "fly",
@@ -133,12 +134,6 @@ def _labels_cell(fig: Figures) -> str:
     return "; ".join(parts)
 
 
-def _stroke(style: str) -> str:
-    """The stroke a style column is (``human_float/front_crawl``, a style file
-    ``.../front_crawl.yaml``: ``front_crawl``), for the rows shown for some strokes only."""
-    return Path(style).stem
-
-
 def markdown(figs: dict[str, Figures]) -> str:
     """The table (styles as columns, in issue 11's order), and notes for what failed."""
     styles = [s for s in STYLES if s in figs] + sorted(s for s in figs if s not in STYLES)
@@ -148,7 +143,7 @@ def markdown(figs: dict[str, Figures]) -> str:
         cells = []
         for s in styles:
             fig = figs[s]
-            if only is not None and _stroke(s) not in only:
+            if only is not None and style_stroke(s) not in only:
                 cells.append("")
             elif key == "roll":
                 cells.append(_roll_cell(fig))
