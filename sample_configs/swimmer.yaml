@@ -20,12 +20,11 @@ height_m: 1.93
 mass_kg: 88.0
 # Which joint set of `joint_sets` below the model uses: `human` (default) or `thesis` (Table 3.1).
 joint_set: human
-# Which density of the lungs of `lungs.presets` below the body floats with: `thesis` (610/710: the
-# whole body 837/900 kg/m^3, floating high) or `human` (the whole body 955 inhaled, 990 exhaled,
-# as a swimmer floats). The default is still the thesis': the shipped styles are posed at it, and
-# the set tuned at the human float (sample_configs/styles/human_float/, each file asking for
-# `human` itself) waits for the comparison to cope with its rolling crawl (docs/swimming.md).
-lungs_preset: thesis
+# Which density of the lungs of `lungs.presets` below the body floats with: `human` (default: the
+# whole body 955 kg/m^3 inhaled, 990 exhaled, as a swimmer floats, a few per cent above water) or
+# `thesis` (610/710: the whole body 837/900, floating 15-20% above water; the thesis' own setting,
+# and the float sample_configs/styles/thesis_float/ and thesis/ are tuned at).
+lungs_preset: human
 
 # Mass fractions: Clauser, McConville & Young (1969, AMRL-TR-69-70), percent of body mass:
 # head 7.3, trunk 50.7, upper arm 2.6, forearm 1.6, hand 0.7, thigh 10.3, calf 4.3, foot 1.5.

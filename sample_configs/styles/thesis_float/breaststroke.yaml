@@ -1,10 +1,7 @@
-# The breaststroke tuned at the human float (issue 11, Build 4): swimmer.yaml's lungs preset
-# `human` (torso 810/885 kg/m^3, the whole body 955/990), which this file asks for itself
-# (lungs_preset below; --lungs overrides it). Not yet the default reference: the default float
-# stays the thesis' until the comparison copes with this set's rolling crawl from the deck
-# camera (docs/swimming.md, "The human float"). Try it: strokelab simulate --style
-# human_float/breaststroke; strokelab kinematics --style human_float/breaststroke.
-lungs_preset: human
+# Kept from before the human float (issue 11): posed and tuned at the thesis' lungs (610/710 kg/m^3,
+# the whole body floating 15-20% above water), which this file asks for itself. The shipped
+# sample_configs/styles/breaststroke.yaml is tuned at the human float; this one reproduces earlier runs.
+lungs_preset: thesis
 #
 # Breaststroke (issue 11; prone, symmetric: unsided joint names set both sides), posed for the
 # ball-joint shoulder (ball_joints below, whatever swimmer.yaml says: each key-pose's shoulder_flexion /
@@ -29,9 +26,7 @@ lungs_preset: human
 #
 # Directions below are of the upper arm and forearm in the prone trunk frame (x to the head, y out
 # to the swimmer's left, z to the back, i.e. up), and the wrist's offset from the shoulder, from
-# the model's forward kinematics (the targets; the PD lags them), of the targets before the
-# retuning at the human float below (which moved each 10 deg at most: the directions are
-# approximate now).
+# the model's forward kinematics (the targets; the PD lags them).
 #
 # Why re-posed (after the first CMA-ES tuning on the ball, 1.29 m/s): that stroke's hands left the
 # water twice a cycle (the arms flicked up out of the water at the start of the outsweep, the
@@ -51,44 +46,33 @@ lungs_preset: human
 # (one entry, one hand passing the shoulder and one exit per cycle, in order; the arms together;
 # kicks down and up in turn), knee < 114, glide T1 outside 14-29%, labels more than 6% of a
 # cycle off; a swim that hit a wall, flipped or failed scored worst.
-# That stroke swam 0.84 m/s at the thesis' float (610/710 kg/m^3 torso) and 0.71 at the human float
-# (810/885 kg/m^3 torso, whole body 955/990), head up 16 deg. Retuned for the human float: CMA-ES
-# (popsize 10, 80 swims of 25 m, sigma 0.12, each target within 10 deg of the start and the
-# joint range, then 60 more from one of its best, sigma 0.1, within 8 deg), score = speed with
-# penalties for errors of the kinematics measures, labels more than 6% of a cycle off, knee < 113,
-# glide T1 outside 13.5-29%, trunk incline over 5 deg, the line, and (second run) the wrist higher
-# than 0.12 m above the water after the first cycle; the candidates then checked against
-# tests/app/test_events.py (several faster ones, 0.84-0.90 m/s, had a cycle without a hand exit
-# or wrists rising 0.2 m over the water: dropped).
-# Measured at 25 m (surface drag, v = 8, human float): 0.84 m/s (the floor 0.67: 90% of the 0.74
-# before issue 11), reached, roll 0; knee flexion at the end of the leg recovery 120 deg; glide (T1)
-# 17% of the cycle; 'outsweep' and 'kick' labels within 3% and 0.4% of a cycle of the limbs; the
-# wrist at most 0.13 m above the water after the first cycle (the hand keypoint 0.24 m), out of the
-# water once a cycle (one entry, one exit); trunk incline 10 deg head up; 7% of the body above
-# water (time mean); tests/app/test_events.py passes; the five edited styles of test_steering.py
-# all reach.
-# What a coach will still see (the distances measured before the retuning): the outsweep goes
-# far wider than the shoulders (hands ~0.75 m from the midline) and the catch sculls the hands forward-in before the insweep; the insweep
+# Measured at 25 m (surface drag, v = 8): 0.84 m/s (the floor 0.67: 90% of the 0.74 before issue
+# 11), reached, roll 0; knee flexion at the end of the leg recovery 113 deg; glide (T1) 13% of
+# the cycle; 'outsweep' and 'kick' labels within 3.4% and 0.5% of a cycle of the limbs; the wrist
+# at most 0.12 m above the water after the first cycle (the hand keypoint 0.26 m), out of the
+# water once a cycle (one entry, one exit); tests/app/test_events.py passes.
+# What a coach will still see: the outsweep goes far wider than the shoulders (hands ~0.75 m
+# from the midline) and the catch sculls the hands forward-in before the insweep; the insweep
 # pulls the hands deep (0.54 m) and back past the shoulders, crossing under the chest; the
 # glide's arms slope down (hands ~0.3 m deep) rather than level; the hands break the surface in
-# front of the face and are shot forward just over it (the wrist up to 0.13 m, the hand keypoint
-# up to 0.24 m), not under it; the knee bends only 120 (published 135-140), and the glide is
-# between the elite and non-elite figures (17%). Some key-pose targets (leg_recovery, kick) are aim points the PD
+# front of the face and are shot forward just over it (the wrist up to 0.12 m, the fingertips
+# up to 0.26 m), not under it; the knee bends only 113 (published 135-140), and the glide is
+# at the short, elite end (13%). Some key-pose targets (leg_recovery, kick) are aim points the PD
 # never reaches: read the swum positions, not the targets. Speed 0.84 m/s is half an elite
 # breaststroker's (~1.7): with the flat-plate drag law the underwater recovery of the arms and
 # legs costs most of what the sweeps and the kick gain.
 #
-# Cycle 1.2804 s (~47 strokes/min). gain_scale shoulder 0.258, knee 0.328: a lower kp
+# Cycle 1.2881 s (~47 strokes/min). gain_scale shoulder 0.288, knee 0.367: a lower kp
 # lowers the stable PD's damping so the arms and the knees move faster (docs/swimming.md "Servo
 # speed"); the quicker knee ends the kick early enough for the glide.
 # posed for the ball-joint shoulder (sim/ball.py): this style's body has one whatever
 # swimmer.yaml says (the hinge chain's Euler paths swim these key-poses differently)
 ball_joints: [shoulder]
 orientation: prone
-cycle_duration_s: 1.2804
+cycle_duration_s: 1.2881
 alternate: false
 breathing: breaststroke_every_stroke
-gain_scale: {shoulder: 0.258, knee: 0.328}
+gain_scale: {shoulder: 0.288, knee: 0.367}
 # The comparison's phases (app/analysis, docs/analysis.md): each starts at a kinematic event of
 # the arms: the propulsive sweep (out and in, from the hands' most forward point) and the
 # recovery with the glide (from their most backward point; Seifert & Chollet 2005).
@@ -101,45 +85,45 @@ key_poses:
   # 0.55, -0.06) m from the shoulder; swum: the hands reach ~0.7 m out from the shoulders, 0.1-0.2 m
   # deep (wider than Maglischo's); legs closed and pointed after the glide
   - phase: outsweep
-    share: 0.0845
-    targets: {shoulder_flexion: -32.4, shoulder_abduction: 87.6, shoulder_rotation: 21.6, elbow_flexion: 33.9, wrist_pronation: 38.8, hip_abduction: 1.7, ankle_plantarflexion: 76.2}
+    share: 0.0848
+    targets: {shoulder_flexion: -37, shoulder_abduction: 87.1, shoulder_rotation: 16.3, elbow_flexion: 29.1, wrist_pronation: 32.6, hip_abduction: 0, ankle_plantarflexion: 74.6}
   # catch: the elbows bend and the forearms turn down and in, palms back, the upper arm near the
   # surface: target upper arm (0.63, 0.73, 0.24), forearm (0.32, -0.50, -0.80), wrist (0.29, 0.10,
   # -0.14) m from the shoulder; swum: elbows and hands stay under the water (hands ~0.1 m deep)
   # while the hands scull forward-in
   - phase: catch
-    share: 0.0843
-    targets: {shoulder_flexion: 16.4, shoulder_abduction: 137.7, shoulder_rotation: -25.4, elbow_flexion: 109.2, wrist_pronation: 66.3, ankle_plantarflexion: 69.9}
+    share: 0.1161
+    targets: {shoulder_flexion: 21.1, shoulder_abduction: 132.8, shoulder_rotation: -21.8, elbow_flexion: 111, wrist_pronation: 75, ankle_plantarflexion: 75}
   # insweep: the hands sweep down, in and back under the chest, palms in-back: target upper arm
   # (-0.90, 0.37, -0.22), forearm (0.13, -0.91, -0.40), wrist (-0.25, -0.13, -0.18) m from the
   # shoulder; swum: the deepest hands 0.54 m down, then under the chest just behind the shoulders,
   # crossing the midline; the breath
   - phase: insweep
-    share: 0.3547
-    targets: {shoulder_flexion: 10.8, shoulder_abduction: 24.7, shoulder_rotation: 65.2, elbow_flexion: 115.2, wrist_pronation: 80.6, ankle_plantarflexion: 72.8}
+    share: 0.2501
+    targets: {shoulder_flexion: 13.9, shoulder_abduction: 21.7, shoulder_rotation: 63.2, elbow_flexion: 111.6, wrist_pronation: 83.6, ankle_plantarflexion: 75}
   # recovery: the elbows squeeze in and the hands come up together under the chin to the surface,
   # palms in: target upper arm (0.50, -0.55, -0.67), forearm (0.11, 0.44, 0.89), wrist (0.19, -0.06,
   # 0.03) m from the shoulder; the legs start to draw up (heels towards the seat, knees apart)
   - phase: recovery
-    share: 0.127
-    targets: {shoulder_flexion: 120.2, shoulder_abduction: -30.9, shoulder_rotation: -2.9, elbow_flexion: 137.9, wrist_pronation: -8.4, knee_flexion: 85.5, hip_flexion: 27.9, hip_abduction: 21.3, ankle_plantarflexion: 26.9}
+    share: 0.2448
+    targets: {shoulder_flexion: 126.4, shoulder_abduction: -33.3, shoulder_rotation: -1, elbow_flexion: 142, wrist_pronation: -10, knee_flexion: 90.3, hip_flexion: 23.8, hip_abduction: 29.1, ankle_plantarflexion: 30.5}
   # leg_recovery: a short aim point (the PD does not reach it) that lifts the hands as they start
   # forward: target upper arm (-0.03, 0.37, 0.93), wrist (-0.01, 0.19, 0.56) m from the shoulder;
   # swum: the wrists at the surface, the hands just over it; the legs recovered: heels up (knee
-  # 120 measured), knees a little apart (hips abducted 13), hips turned out 12, ankles near neutral
+  # 113 measured), knees a little apart (hips abducted 15), hips turned out 20, ankles near neutral
   - phase: leg_recovery
-    share: 0.0589
-    targets: {shoulder_flexion: 87.5, shoulder_abduction: 159.8, shoulder_rotation: -77.9, elbow_flexion: 10.8, wrist_pronation: 7.3, hip_flexion: 43.3, knee_flexion: 119.3, hip_abduction: 12.6, hip_rotation: -12.4, ankle_plantarflexion: 7.1}
-  # kick: the kick's drive (hips and knees extend, the legs squeeze together: adduction 4, feet
+    share: 0.0574
+    targets: {shoulder_flexion: 91.9, shoulder_abduction: 158.2, shoulder_rotation: -83.2, elbow_flexion: 6.8, wrist_pronation: 6.6, hip_flexion: 46.4, knee_flexion: 119, hip_abduction: 14.8, hip_rotation: -20.2, ankle_plantarflexion: -2.2}
+  # kick: the kick's drive (hips and knees extend, the legs squeeze together: adduction 10, feet
   # near neutral rather than dorsiflexed, no tibial rotation in this body for the whip) as the hands
   # shoot forward just over the surface: target upper arm (0.86, 0.18, 0.48), wrist (0.51, 0.11,
   # 0.28) m from the shoulder (an aim point: the wrists rise to 0.12 m at most)
   - phase: kick
-    share: 0.0631
-    targets: {shoulder_flexion: 25.9, shoulder_abduction: 167.7, shoulder_rotation: -77.4, elbow_flexion: 1.6, wrist_pronation: -3, hip_flexion: 2.9, knee_flexion: 0.7, hip_abduction: -4.2, hip_rotation: 2.3, ankle_plantarflexion: 6}
+    share: 0.0774
+    targets: {shoulder_flexion: 29.4, shoulder_abduction: 169.5, shoulder_rotation: -77.7, elbow_flexion: 0.2, wrist_pronation: -6.2, hip_flexion: 0, knee_flexion: 0, hip_abduction: -10.5, hip_rotation: 0, ankle_plantarflexion: 3.6}
   # glide: streamline, palms down, legs together, feet pointed: target upper arm (0.91, 0.09,
   # -0.41), wrist (0.54, 0.06, -0.24) m from the shoulder; swum: the arms slope down, the hands ~0.3
   # m deep
   - phase: glide
-    share: 0.2275
-    targets: {shoulder_flexion: -24.6, shoulder_abduction: 174.2, shoulder_rotation: 11.2, elbow_flexion: 1.1, wrist_pronation: -0.8, ankle_plantarflexion: 84.4}
+    share: 0.1694
+    targets: {shoulder_flexion: -24.2, shoulder_abduction: 174.6, shoulder_rotation: 15.6, elbow_flexion: 0.3, wrist_pronation: -0.5, ankle_plantarflexion: 85}
