@@ -184,12 +184,20 @@ def _either(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def _hand(points: np.ndarray, names: tuple[str, ...], side: str) -> np.ndarray:
-    """[T,2] the hand, or the wrist where the hand is not tracked."""
-    hand = point(points, names, f"{side}_hand") if f"{side}_hand" in names else None
+    """[T,2] the hand; where it is not tracked, the wrist plus the hand's offset from it
+    (interpolated in time between the frames that see both: a hand seen every other frame
+    would otherwise jump by the hand's length between the two and make crossings that are
+    not there), or the wrist alone where no frame sees both."""
     wrist = point(points, names, f"{side}_wrist")
-    if hand is None:
+    if f"{side}_hand" not in names:
         return wrist
-    return np.where(np.isfinite(hand), hand, wrist)
+    hand = point(points, names, f"{side}_hand")
+    both = np.isfinite(hand).all(axis=1) & np.isfinite(wrist).all(axis=1)
+    if not both.any():
+        return np.where(np.isfinite(hand), hand, wrist)
+    k = np.arange(len(hand))
+    offset = np.stack([np.interp(k, k[both], (hand - wrist)[both, c]) for c in range(2)], 1)
+    return np.where(np.isfinite(hand), hand, wrist + offset)
 
 
 def detect_events(t: np.ndarray, points: np.ndarray, names: tuple[str, ...] | list[str],

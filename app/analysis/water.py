@@ -16,23 +16,30 @@ def side_planes_y_m(names: tuple[str, ...] | list[str], lane_y_m: float, heading
                                  else 0.0) for n in names])
 
 
-def height_m(pixels: np.ndarray, camera, planes_y_m: np.ndarray) -> np.ndarray:
-    """[T,K] each keypoint's height above the water (m): where its pixel's ray (refracted at
-    the surface for an air camera) meets the vertical plane it moves in, y = ``planes_y_m``:
-    [K] one per keypoint (:func:`side_planes_y_m`), or [T,K] one per frame and keypoint (the
-    placed reference's own keypoints', :func:`reference_planes_y_m`). A hand off the lane's
-    centre line has its own plane, so a camera above the water does not see it sink or rise
-    with its distance from that line. NaN where unknown."""
+def on_planes_m(pixels: np.ndarray, camera, planes_y_m: np.ndarray) -> np.ndarray:
+    """[T,K,3] each keypoint in the pool (m): where its pixel's ray (refracted at the surface
+    for an air camera) meets the vertical plane it moves in, y = ``planes_y_m``: [K] one per
+    keypoint (:func:`side_planes_y_m`), or [T,K] one per frame and keypoint (the placed
+    reference's own keypoints', :func:`reference_planes_y_m`). A hand off the lane's centre
+    line has its own plane, so a camera above the water does not see it sink or rise with its
+    distance from that line, nor move along the lane with it (perspective). NaN where
+    unknown."""
     p = np.asarray(pixels, dtype=float)
     T, K = p.shape[:2]
     planes = np.asarray(planes_y_m, dtype=float)
     planes = np.broadcast_to(planes, (T, K)) if planes.ndim == 1 else planes
-    out = np.full((T, K), np.nan)
+    out = np.full((T, K, 3), np.nan)
     for k in range(K):
         ok = np.isfinite(p[:, k]).all(axis=1) & np.isfinite(planes[:, k])
         if ok.any():
-            out[ok, k] = camera.backproject_to_y(p[ok, k], planes[ok, k])[:, 2]
+            out[ok, k] = camera.backproject_to_y(p[ok, k], planes[ok, k])
     return out
+
+
+def height_m(pixels: np.ndarray, camera, planes_y_m: np.ndarray) -> np.ndarray:
+    """[T,K] each keypoint's height above the water (m), on the planes of
+    :func:`on_planes_m`."""
+    return on_planes_m(pixels, camera, planes_y_m)[..., 2]
 
 
 def reference_planes_y_m(placed_keypoints_m: np.ndarray, fallback_y_m: np.ndarray

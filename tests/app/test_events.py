@@ -157,6 +157,13 @@ def test_the_arms_timing_against_the_reference_names_the_other_strokes(edited_co
     assert mismatch(0.25, 0.04, "butterfly", check) is None
     one_arm = Events({"l_sweep_end": left, "r_sweep_end": np.array([])}, period_s=1.25)
     assert arm_lag(one_arm, 1.25) is None and mismatch(None, 0.04, "butterfly", check) is None
+    # a near hand hidden under a rolling body for strokes: a left event pairs only with a
+    # right one within a period (not 0.09 from one four strokes on), and the other events
+    # of the same strokes count too
+    hidden = Events({"l_sweep_end": left, "r_sweep_end": left[[0, 4]] + 0.6,
+                     "l_under_shoulder": left + 0.3, "r_under_shoulder": left[2:4] + 0.9},
+                    period_s=1.25)
+    assert arm_lag(hidden, 1.25) == pytest.approx(0.48)
     path, line = edited_config("analysis.yaml", "together_lag: 0.15", "together_lag: 0.4")
     with pytest.raises(StrokelabError, match=rf"analysis.yaml:{line}: style_check.together_lag: "
                                              r"must be below apart_lag \(0.35\)"):
