@@ -8,7 +8,7 @@
 # pixel, and it shows unless another body part lies more than pull_m in front of the keypoint,
 # which is also the truth file's visibility test. Hues 20 degrees apart at full saturation,
 # keypoints that are neighbours on the body given hues far apart.
-radius_m: 0.035
+radius_m: 0.05
 pull_m: 0.15
 colors_rgb:
   head: [255, 0, 0]

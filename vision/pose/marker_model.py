@@ -85,6 +85,18 @@ def default_water_rgb() -> tuple[float, float, float]:
     return tuple(float(c) for c in load_render_config().colors.water)
 
 
+def default_surface_rgb() -> tuple[float, float, float]:
+    """What an underwater marker seen from above the surface fades toward: the water colour with
+    ``water.surface_reflectance`` of ``colors.sky`` reflected over it (``sample_configs/render.yaml``,
+    as :mod:`vision.render.optics` shades it): ``(1 - r) w + r sky``."""
+    from vision.render.config import load_render_config
+
+    cfg = load_render_config()
+    r = float(cfg.water.surface_reflectance)
+    w, sky = np.asarray(cfg.colors.water, float), np.asarray(cfg.colors.sky, float)
+    return tuple(float(c) for c in (1.0 - r) * w + r * sky)
+
+
 def _gaussian(sigma: float) -> np.ndarray:
     """A 1-D Gaussian kernel ``[2r+1]``, ``r = ceil(3 sigma)``, summing to 1."""
     r = int(np.ceil(3 * sigma))
@@ -141,6 +153,7 @@ class _Graph:
 
 def marker_pose_model(palette: MarkerPalette, input_size: tuple[int, int] = INPUT_SIZE,
                       stride: int = 4, *, water_rgb: tuple[float, float, float] | None = None,
+                      surface_rgb: tuple[float, float, float] | None = None,
                       match_rgb: float = 20.0, fog_min: float = 0.5, edge_rgb: float = 45.0,
                       t_bg: float = 0.2, scales_px: tuple[float, ...] = (4.0, 6.0, 10.0),
                       kappa: float = 0.01) -> onnx.ModelProto:
@@ -150,9 +163,12 @@ def marker_pose_model(palette: MarkerPalette, input_size: tuple[int, int] = INPU
     ``(pixel - mean) / std`` with the heatmap format's ImageNet mean/std in 0..255 units) ->
     ``heatmaps [1,18,h/stride,w/stride]`` float32, peaks 0..1, keypoints in SKELETON order.
 
-    ``water_rgb``: the fog colour, RGB 0-255 (default: :func:`default_water_rgb`). A pixel is
-    a marker's core when it lies within ``match_rgb`` (RGB units) of the marker's fog line at
-    a fog factor above ``fog_min``. The evidence near a core is
+    ``water_rgb``: the fog colour, RGB 0-255 (default: :func:`default_water_rgb`);
+    ``surface_rgb``: what the fog fades toward seen from above the surface, the water with a
+    little sky reflected (default: :func:`default_surface_rgb`): each marker has two fog
+    lines of one direction ``c - w``, one through each, and a pixel is measured against the
+    nearer. A pixel is a marker's core when it lies within ``match_rgb`` (RGB units) of the
+    marker's fog line at a fog factor above ``fog_min``. The evidence near a core is
     ``relu(t - t_bg) * exp(-d^2 / (2 edge_rgb^2))``. ``scales_px``: the smoothing Gaussians'
     standard deviations, input px, increasing, the first > 0.8 * stride (anti-aliasing);
     ``kappa``: the smoothed evidence at which the score is 0.5.
@@ -174,6 +190,7 @@ def marker_pose_model(palette: MarkerPalette, input_size: tuple[int, int] = INPU
     preset = format_presets()["heatmap"]  # its mean/std, taken as RGB (the card says so)
     water_rgb = default_water_rgb() if water_rgb is None else water_rgb
     w = np.asarray(water_rgb, float)
+    surf = np.asarray(default_surface_rgb() if surface_rgb is None else surface_rgb, float)
     e = palette.rgb.astype(float) - w  # [18,3] marker colour - water
     norm = np.linalg.norm(e, axis=1)  # [18] |e_k|
     if (norm < 1.0).any():
@@ -187,15 +204,30 @@ def marker_pose_model(palette: MarkerPalette, input_size: tuple[int, int] = INPU
     mean, std = np.asarray(preset.mean, float), np.asarray(preset.std, float)
     unit = e / norm[:, None]  # [18,3] unit vectors along the fog lines
     g = _Graph()
-    # q = rgb - w = input * std + (mean - w)                      [1,3,H,W]
-    q = g.op("Add", [g.op("Mul", ["input", g.const("std", std.reshape(1, 3, 1, 1))], "rgb_s"),
-                     g.const("mean_minus_water", (mean - w).reshape(1, 3, 1, 1))], "q")
-    # s_k = <q, e_k> / |e_k| = t_k |e_k|                         [1,18,H,W]
-    s = g.op("Conv", [q, g.const("unit", unit.reshape(K, 3, 1, 1))], "s", kernel_shape=[1, 1])
-    # d_k^2 = |q|^2 - s_k^2: squared distance to the fog line    [1,18,H,W]
-    qq = g.op("ReduceSum", [g.op("Mul", [q, q], "q2"), g.const("axis1", [1], np.int64)], "qq",
-              keepdims=1)
-    d2 = g.op("Sub", [qq, g.op("Mul", [s, s], "s2")], "d2")
+    g.const("unit", unit.reshape(K, 3, 1, 1))
+    g.const("axis1", [1], np.int64)
+    rgb = g.op("Add", [g.op("Mul", ["input", g.const("std", std.reshape(1, 3, 1, 1))], "rgb_s"),
+                       g.const("mean", mean.reshape(1, 3, 1, 1))], "rgb")  # [1,3,H,W] 0..255
+
+    def fog_line(origin: np.ndarray, tag: str) -> tuple[str, str]:
+        """(s_k, d_k^2) [1,18,H,W] against the fog lines through ``origin``: q = rgb - origin,
+        s_k = <q, e_k> / |e_k| = t_k |e_k|, d_k^2 = |q|^2 - s_k^2 (squared distance)."""
+        q = g.op("Sub", [rgb, g.const(f"origin_{tag}", origin.reshape(1, 3, 1, 1))], f"q_{tag}")
+        s = g.op("Conv", [q, "unit"], f"s_{tag}", kernel_shape=[1, 1])
+        qq = g.op("ReduceSum", [g.op("Mul", [q, q], f"q2_{tag}"), "axis1"], f"qq_{tag}",
+                  keepdims=1)
+        return s, g.op("Sub", [qq, g.op("Mul", [s, s], f"s2_{tag}")], f"d2_{tag}")
+
+    # under water seen from under water, or above water: faded toward the water w
+    s_w, d2_w = fog_line(w, "water")
+    # under water seen from above: (1 - r)(a c + (1 - a) w) + r sky = w' + (1 - r) a (c - w),
+    # the same direction through w' = (1 - r) w + r sky (vision/render/optics.py): the sky's
+    # reflection alone moves the palette up to 16 RGB units off the lines through w, toward
+    # its neighbours' lines
+    s_a, d2_a = fog_line(surf, "surface")
+    from_above = g.op("Less", [d2_a, d2_w], "from_above")  # the nearer of each marker's two
+    s = g.op("Where", [from_above, s_a, s_w], "s")
+    d2 = g.op("Min", [d2_a, d2_w], "d2")
     # core: d < match_rgb and t > fog_min; region: within 1 px of a core pixel
     core = g.op("And", [g.op("Less", [d2, g.const("match2", match_rgb ** 2)], "near_line"),
                         g.op("Greater", [s, g.const("s_min", (fog_min * norm).reshape(1, K, 1, 1))],
