@@ -64,7 +64,7 @@ def _edited_style(tmp_path, old, new, name="front_crawl"):
 
 
 def test_key_pose_with_unknown_joint(tmp_path, body):
-    path, line = _edited_style(tmp_path, "l_elbow_flexion: 5", "l_elbw_flexion: 5")
+    path, line = _edited_style(tmp_path, "l_elbow_flexion: 49.7", "l_elbw_flexion: 49.7")
     with pytest.raises(ConfigError) as e:
         load_style(path, body)
     msg = str(e.value)
@@ -73,7 +73,7 @@ def test_key_pose_with_unknown_joint(tmp_path, body):
 
 
 def test_key_pose_outside_joint_limits(tmp_path, body):
-    path, line = _edited_style(tmp_path, "l_shoulder_flexion: 170", "l_shoulder_flexion: 200")
+    path, line = _edited_style(tmp_path, "l_shoulder_flexion: 5.4", "l_shoulder_flexion: 200")
     with pytest.raises(ConfigError) as e:
         load_style(path, body)
     assert str(e.value).startswith(
@@ -88,14 +88,14 @@ def test_non_positive_cycle(body, cycle):
 
 
 def test_cycle_duration_in_file_must_be_positive(tmp_path, body):
-    path, line = _edited_style(tmp_path, "cycle_duration_s: 1.3", "cycle_duration_s: 0")
+    path, line = _edited_style(tmp_path, "cycle_duration_s: 1.2587", "cycle_duration_s: 0")
     with pytest.raises(ConfigError, match=rf"{path}:{line}: cycle_duration_s: Input should be "
                                           r"greater than 0"):
         load_style(path, body)
 
 
 def test_right_side_in_alternating_style_is_refused(tmp_path, body):
-    path, _ = _edited_style(tmp_path, "l_elbow_flexion: 5", "r_elbow_flexion: 5")
+    path, _ = _edited_style(tmp_path, "l_elbow_flexion: 49.7", "r_elbow_flexion: 49.7")
     with pytest.raises(ConfigError, match="an alternating style gives the left side only"):
         load_style(path, body)
 

@@ -44,10 +44,20 @@ def test_conflicting_goals_are_refused(kw, both):
 
 @pytest.mark.parametrize("kw", [{"distance_m": 1.0}, {"distance_m": 2.0},
                                 {"target_m": (1.0, 1.0)}])
-def test_too_short_swims_are_refused_with_the_minimum(kw):
-    # front crawl, 1.3 s cycle: 1 m reach radius + 2 cycles x 1.3 s x 0.6 m/s = 2.56 m
-    with pytest.raises(ConfigError, match=r"is too short: front_crawl needs at least 2\.6 m "
-                                          r"to swim 2 stroke cycles"):
+def test_too_short_swims_are_refused_with_the_minimum(kw, body):
+    # the reach radius + min_cycles cycles at the short-swim speed (swim.yaml), the crawl's
+    # own cycle: 1 m + 2 x 1.2587 s x 0.6 m/s = 2.51 m for the shipped crawl
+    from sim.style import load_style
+    from sim.swim import SwimSettings
+
+    st = SwimSettings.load()
+    cycle = load_style("front_crawl", body).cycle_duration_s
+    shortest = st.reach_radius_m + st.min_cycles * cycle * st.short_swim_speed_mps
+    assert 2.0 < shortest < 3.0  # every kw above is shorter
+    with pytest.raises(ConfigError, match=re.escape(
+            f"is too short: front_crawl needs at least {shortest:.1f} m to swim "
+            f"{st.min_cycles} stroke cycles (reach radius {st.reach_radius_m:g} m + "
+            f"{st.min_cycles} x {cycle:g} s x {st.short_swim_speed_mps:g} m/s")):
         simulate(SwimConfig(style="front_crawl", **kw))
 
 
