@@ -6,10 +6,10 @@ keypoints, and its phase cutting), so the reference and the comparison agree on 
 ``strokelab kinematics`` prints the same figures as a table. Each range's published source is
 in the comment above its test (and in the measure's docstring).
 
-These targets do not hold yet for the shipped styles (straight-arm pulls, the arm swung out at
-90 degrees in the recovery, the body 15-20% above water). The targets not met are marked
-``NOT_YET``: an expected failure, strict, so that a target that starts to hold fails the suite
-until its mark is removed (the table of figures is in docs/swimming.md, "Against published
+The shipped styles (tuned at the human float, sample_configs/styles/) meet these targets but one:
+the body still floats higher than a few per cent above water while swimming. That target is
+marked ``NOT_YET``: an expected failure, strict, so that it fails the suite once it holds, until
+its mark is removed (the table of figures is in docs/swimming.md, "Against published
 kinematics").
 """
 
@@ -20,9 +20,10 @@ import pytest
 from app.analysis import kinematics as km
 
 STYLES = ("front_crawl", "backstroke", "butterfly", "breaststroke")
-# issue 11 is open: the styles are not yet rewritten for these targets
-NOT_YET = pytest.mark.xfail(strict=True, reason="issue 11: the shipped styles do not meet this "
-                                                "published target yet")
+# issue 11 is open: the shipped styles swim with 7-13% of the body above water (time means at
+# 25 m: crawl 9.5, backstroke 11.0, butterfly 12.7, breaststroke 7.3%)
+NOT_YET = pytest.mark.xfail(strict=True, reason="issue 11: the shipped styles swim with more "
+                                                "than a few per cent of the body above water")
 # Speeds at 25 m before issue 11 (issue 11, Build 5): each style keeps at least 90% of them.
 SPEED_BEFORE = {"front_crawl": 1.04, "backstroke": 1.33, "butterfly": 0.92,
                 "breaststroke": 0.74}
@@ -30,12 +31,14 @@ SPEED_BEFORE = {"front_crawl": 1.04, "backstroke": 1.33, "butterfly": 0.92,
 
 @pytest.fixture(scope="module")
 def swims():
-    """Each style swum 25 m once (about 10 s of CPU for the four) and measured."""
+    """Each shipped style swum 25 m once (about 10 s of CPU for the four) at the human float
+    (issue 11, Build 4; the style files ask for lungs_preset human) and measured."""
     from sim import SwimConfig, simulate
 
     out = {}
     for style in STYLES:
         tr = simulate(SwimConfig(style=style, distance_m=25.0))
+        assert tr.metadata["summary"]["lungs_preset"] == "human"  # the style files ask for it
         out[style] = (tr, km.measure_all(tr))
     return out
 
@@ -54,7 +57,7 @@ def measure(swims, style: str, key: str):
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("style", "lo", "hi"), [
-    pytest.param("front_crawl", 90.0, 130.0, marks=NOT_YET),
+    ("front_crawl", 90.0, 130.0),
     ("butterfly", 90.0, 140.0)])
 def test_high_elbow_at_the_deepest_hand(swims, style, lo, hi):
     # Maglischo (2003) Swimming Fastest, ch. 7 (crawl) and ch. 9 (butterfly): a high-elbow
@@ -67,7 +70,6 @@ def test_high_elbow_at_the_deepest_hand(swims, style, lo, hi):
 
 
 @pytest.mark.slow
-@NOT_YET
 def test_crawl_recovers_with_the_elbow_above_the_hand(swims):
     # Maglischo (2003) ch. 7, the recovery: the elbow leads, high, the hand below it and close
     # to the body; issue 11's target: the elbow above the hand for at least 70% of the recovery.
@@ -77,7 +79,6 @@ def test_crawl_recovers_with_the_elbow_above_the_hand(swims):
 
 
 @pytest.mark.slow
-@NOT_YET
 def test_crawl_recovers_the_hand_close_to_the_body(swims):
     # Maglischo (2003) ch. 7: the hand carried close to the body in the recovery, not swung
     # wide; issue 11's target: within 0.6 m of the midline (the pelvis' line along the travel).
@@ -91,7 +92,6 @@ def test_crawl_recovers_the_hand_close_to_the_body(swims):
 
 
 @pytest.mark.slow
-@NOT_YET
 def test_crawl_rolls_the_shoulders_40_to_60_degrees_each_way(swims):
     # Psycharakis & Sanders (2010) Body roll in swimming: a review, J Sports Sci 28(3), and
     # Psycharakis & Sanders (2008) Med Sci Sports Exerc 40:2129 (200 m front crawl): shoulder
@@ -103,7 +103,6 @@ def test_crawl_rolls_the_shoulders_40_to_60_degrees_each_way(swims):
 
 
 @pytest.mark.slow
-@NOT_YET
 def test_crawl_rolls_the_shoulders_more_than_the_hips(swims):
     # Psycharakis & Sanders (2010): swimmers roll their shoulders significantly more than their
     # hips (hips about 18-25 degrees less; issue 11's table: hips +-18-25 against about +-50).
@@ -130,7 +129,7 @@ def test_backstroke_rolls_symmetrically(swims):
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("style", "kicks"), [
-    pytest.param("front_crawl", 6, marks=NOT_YET), ("butterfly", 2)])
+    ("front_crawl", 6), ("butterfly", 2)])
 def test_kicks_per_arm_cycle(swims, style, kicks):
     # Maglischo (2003) ch. 7: the six-beat kick is the usual front crawl kick (three downbeats
     # of each leg per arm cycle, the legs alternating); ch. 9 and Chollet et al. (2006) Int J
@@ -178,7 +177,6 @@ def test_breaststroke_glides_12_to_31_percent(swims):
 
 
 @pytest.mark.slow
-@NOT_YET
 def test_crawl_arm_phases_within_10_points_of_published(swims):
     # Chollet, Chalies & Chatard (2000) Int J Sports Med 21:54: entry and catch / pull / push /
     # recovery, the phases of the index of coordination; issue 11's figures 35/22/14/28 % of the
@@ -191,7 +189,6 @@ def test_crawl_arm_phases_within_10_points_of_published(swims):
 
 
 @pytest.mark.slow
-@NOT_YET
 def test_crawl_index_of_coordination_between_minus_20_and_0(swims):
     # Chollet, Chalies & Chatard (2000) Int J Sports Med 21:54: IdC, the lag from the end of
     # one arm's push to the start of the other's pull, % of the cycle (negative: catch-up);
@@ -204,8 +201,7 @@ def test_crawl_index_of_coordination_between_minus_20_and_0(swims):
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("style", "event"), [
-    pytest.param("front_crawl", "entry", marks=NOT_YET),
-    pytest.param("front_crawl", "exit", marks=NOT_YET),
+    ("front_crawl", "entry"), ("front_crawl", "exit"),
     ("backstroke", "entry"), ("backstroke", "exit"),
     ("butterfly", "entry"), ("butterfly", "exit"),
     ("breaststroke", "sweep_start"), ("breaststroke", "kick")])
@@ -234,14 +230,13 @@ def test_a_few_percent_of_the_body_above_water(swims, style):
     assert 0.0 < m.mean <= 6.0
 
 
-def _whole_body_density(preset: str | None = None) -> tuple[float, float]:
-    """The whole body's density (kg/m^3) inhaled and exhaled, of a lungs preset (None: the
-    swimmer config's default)."""
+def _whole_body_density() -> tuple[float, float]:
+    """The default body's whole density (kg/m^3) inhaled and exhaled (the swimmer config's
+    lungs preset)."""
     from sim.body import build_body
     from sim.config import SwimmerConfig
 
-    cfg = SwimmerConfig.load()
-    body = build_body(cfg.model_copy(update={"lungs_preset": preset or cfg.lungs_preset}))
+    body = build_body(SwimmerConfig.load())
     segment, inhaled, exhaled = body.lungs
     mass = sum(s.mass_kg for s in body.segments)
 
@@ -252,10 +247,15 @@ def _whole_body_density(preset: str | None = None) -> tuple[float, float]:
     return density(inhaled), density(exhaled)
 
 
-def test_the_human_lungs_make_the_whole_body_950_to_1000():
-    # Issue 11 (Build 4): whole-body density about 950 (inhaled) to 1000 kg/m^3 (exhaled)
-    inhaled, exhaled = _whole_body_density("human")
-    print(f"\nhuman lungs: whole body {inhaled:.0f} inhaled, {exhaled:.0f} exhaled")
+def test_whole_body_density_between_950_and_1000():
+    # Issue 11 (Build 4): the default body's whole density about 950 (inhaled) to 1000 kg/m^3
+    # (exhaled); humans about 940-1000 with full lungs. The default lungs are the human preset
+    # (swimmer.yaml lungs_preset).
+    from sim.config import SwimmerConfig
+
+    assert SwimmerConfig.load().lungs_preset == "human"
+    inhaled, exhaled = _whole_body_density()
+    print(f"\nwhole body (default lungs): {inhaled:.0f} inhaled, {exhaled:.0f} exhaled")
     assert 940.0 <= inhaled < exhaled <= 1010.0
 
 
@@ -293,18 +293,6 @@ def test_the_human_float_leaves_a_few_percent_above_water_at_rest(lungs):
 
 
 @pytest.mark.slow
-@NOT_YET
-def test_whole_body_density_between_950_and_1000():
-    # Issue 11 (Build 4): the default body's whole density about 950 (inhaled) to 1000 kg/m^3
-    # (exhaled); humans about 940-1000 with full lungs. The default lungs are still the
-    # thesis' (837/900): the human preset above holds it, and is not the default yet.
-    inhaled, exhaled = _whole_body_density()
-    print(f"\nwhole body: {inhaled:.0f} inhaled, {exhaled:.0f} exhaled")
-    assert 940.0 <= inhaled < exhaled <= 1010.0
-
-
-@pytest.mark.slow
-@NOT_YET
 def test_crawl_trunk_within_8_degrees_of_level(swims):
     # Issue 11 (Build 4): the trunk near level in front crawl (Maglischo 2003 ch. 14: a
     # horizontal, streamlined body position), within 8 degrees.
@@ -319,57 +307,8 @@ def test_crawl_trunk_within_8_degrees_of_level(swims):
 @pytest.mark.slow
 @pytest.mark.parametrize("style", STYLES)
 def test_speed_at_least_90_percent_of_before(swims, style):
-    speed = swims[style][0].metadata["summary"]["mean_speed_mps"]
-    print(f"\n{style}: {speed:.2f} m/s (before issue 11: {SPEED_BEFORE[style]})")
-    assert speed >= 0.9 * SPEED_BEFORE[style]
-
-
-# -- the set tuned at the human float (sample_configs/styles/human_float/, not the default yet) --
-
-
-@pytest.fixture(scope="module")
-def human_swims():
-    """Each style of the human-float set swum 25 m (its files ask for lungs_preset human)."""
-    from sim import SwimConfig, simulate
-
-    out = {}
-    for style in STYLES:
-        tr = simulate(SwimConfig(style=f"human_float/{style}", distance_m=25.0))
-        assert tr.metadata["summary"]["lungs_preset"] == "human"
-        out[style] = (tr, km.measure_all(tr))
-    return out
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("style", STYLES)
-def test_the_human_float_set_meets_every_target(human_swims, style):
-    """The targets above (their sources there), each style of the set tuned at the human float
-    (issue 11, Build 4), the trunk incline within 8 degrees in the crawl among them."""
-    tr = human_swims[style][0]
-    s = tr.metadata["summary"]
-    assert s["reached_target"] and s["mean_speed_mps"] >= 0.9 * SPEED_BEFORE[style], s
-    m = lambda key: measure(human_swims, style, key)  # noqa: E731
-    for event in {"breaststroke": ("kick", "sweep_start")}.get(style, ("entry", "exit")):
-        assert m(f"label_{event}").max_abs <= 0.08, event
-    if style == "front_crawl":
-        assert 90.0 <= m("elbow_at_deepest").median <= 130.0
-        assert m("recovery").elbow_above_hand.median >= 70.0
-        assert m("recovery").hand_off_midline.median <= 0.6
-        sh, hp = m("shoulder_roll"), m("hip_roll")
-        assert 40.0 <= sh.left_deg <= 60.0 and -60.0 <= sh.right_deg <= -40.0
-        assert sh.left_deg > hp.left_deg and sh.right_deg < hp.right_deg
-        assert min(m("kicks_per_cycle").values) == max(m("kicks_per_cycle").values) == 6
-        for got, want in zip(m("arm_phases").mean_pct, (35.0, 22.0, 14.0, 28.0), strict=True):
-            assert abs(got - want) <= 10.0
-        assert -20.0 <= m("index_of_coordination").mean <= 0.0
-        assert abs(m("trunk_incline").mean) <= 8.0
-    elif style == "backstroke":
-        r = m("shoulder_roll")
-        assert abs(r.left_deg + r.right_deg) <= 10.0
-    elif style == "butterfly":
-        assert 90.0 <= m("elbow_at_deepest").median <= 140.0
-        assert min(m("kicks_per_cycle").values) == max(m("kicks_per_cycle").values) == 2
-        assert 0.35 <= m("toe_range").median <= 0.6
-    else:
-        assert m("knee_flexion").max.median >= 110.0
-        assert 12.0 <= m("glide").body.median <= 31.0
+    s = swims[style][0].metadata["summary"]
+    print(f"\n{style}: {s['mean_speed_mps']:.2f} m/s (before issue 11: {SPEED_BEFORE[style]}), "
+          f"{s['stop_reason']}")
+    assert s["reached_target"], s  # a swim that stops early has no speed to compare
+    assert s["mean_speed_mps"] >= 0.9 * SPEED_BEFORE[style]

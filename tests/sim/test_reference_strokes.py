@@ -34,12 +34,12 @@ def test_style_swims_25_m(summaries, style):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 11: the butterfly re-posed on the ball shoulder "
-                   "varies its speed 18% in a cycle, less than the front crawl's 21% "
-                   "(published 45-50% against 15-20%)")
 def test_speed_varies_less_in_crawl_and_backstroke(summaries):
     """Craig & Pendergast (1979): intra-cycle speed varies about 15-20% in crawl and
     backstroke, 45-50% in butterfly and breaststroke."""
+    # Measured at 25 m (the shipped styles, the human float): speed_cv crawl 0.151, backstroke
+    # 0.118, butterfly 0.164, breaststroke 0.538: it holds, but the butterfly only just (its
+    # published 45-50% is far from its 16%).
     cv = {s: summaries[s]["speed_cv"] for s in summaries}
     print(f"\nspeed cv: {cv}")
     assert max(cv["front_crawl"], cv["backstroke"]) < min(cv["butterfly"], cv["breaststroke"])
