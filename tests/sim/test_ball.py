@@ -126,25 +126,37 @@ def test_the_ball_takes_the_short_way_where_hinges_swing_through_the_pole(
 def test_a_ball_body_swims_and_records_its_angles_by_name(ball_body, tmp_path):
     """A swim with the ball shoulder records flexion, abduction and rotation by name, and those
     angles put the elbow where the swim recorded it, in the torso's frame (the Trajectory's
-    contract kept), within the step the keypoints lag the angles by."""
+    contract kept), at the instant the angles were taken."""
     path = tmp_path / "swimmer.yaml"
     text = (sample_configs_dir() / "swimmer.yaml").read_text()
     assert text.count("    ball: false") == 1
     path.write_text(text.replace("    ball: false", "    ball: true"))
     traj = simulate(SwimConfig(style="front_crawl", seconds=3.0, swimmer=path))
     assert set(SHOULDER) <= set(traj.joint_names)
+    dt = traj.metadata["timestep_s"]
+    # the recorder samples every second step (record_hz 50, dt 0.01 s), the keypoints one step
+    # behind the angles (MuJoCo's positions from the start of the last step, sim/swim.py): the
+    # angles of sample i are the pose halfway in time between the keypoints of samples i and
+    # i + 1
+    assert np.diff(traj.t) == pytest.approx(2 * dt)
     world = World(ball_body, WaterConfig.load())
     kp, box = traj.keypoint_names.index, traj.box_names.index("torso")
-    for i in (25, 75, 125):
+
+    def swum(i):
+        R = np.empty(9)
+        mujoco.mju_quat2Mat(R, traj.box_quat[i, box])
+        return R.reshape(3, 3).T @ (traj.keypoints[i, kp("l_elbow")]
+                                    - traj.keypoints[i, kp("l_shoulder")])
+
+    for i in range(1, len(traj.t) - 1):
         world.place((0.0, 0.0, 1.0), (1.0, 0.0, 0.0, 0.0),
                     dict(zip(traj.joint_names, traj.joint_angles[i], strict=True)))
         d = world.data
         posed = d.body("torso").xmat.reshape(3, 3).T @ (d.site("l_elbow").xpos
                                                         - d.site("l_shoulder").xpos)
-        R = np.empty(9)
-        mujoco.mju_quat2Mat(R, traj.box_quat[i, box])
-        swum = R.reshape(3, 3).T @ (traj.keypoints[i, kp("l_elbow")]
-                                    - traj.keypoints[i, kp("l_shoulder")])
-        # the recorded keypoints are one step (0.01 s) behind the recorded angles: the upper
-        # arm (0.32 m) turns up to about 10 rad/s, 3 cm in a step
-        assert posed == pytest.approx(swum, abs=0.04), i
+        # the midpoint of the chord, not the arc: the upper arm (r = 0.32 m) turns at up to
+        # about 25 rad/s in this crawl's first recoveries (8 cm a step at the elbow), so the
+        # chord's midpoint lies r (omega 2 dt)^2 / 8 = 1 cm inside the arc, about as much again
+        # where the arm speeds up or slows down within the 0.02 s (measured at most 1.5 cm;
+        # the sample itself, one step behind, is up to 7.5 cm off)
+        assert posed == pytest.approx((swum(i) + swum(i + 1)) / 2, abs=0.02), i
