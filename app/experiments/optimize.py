@@ -157,7 +157,11 @@ def parameters(spec: OptimizeSpec) -> tuple[list[Param], dict]:
                     dof = dofs.get(joint) or dofs.get(f"l_{joint}")
                     if dof is None:
                         continue  # load_style would have refused it; nothing to search
-                    lo, hi = (math.degrees(v) for v in dof.range_rad)
+                    # the joint set's limits are degrees (swimmer.yaml), the body's radians:
+                    # the round trip is an ulp off (-30 comes back -29.999999999999996, and
+                    # a target at the limit fell outside [lo, hi]); rounded back to the
+                    # degrees given
+                    lo, hi = (round(math.degrees(v), 9) for v in dof.range_rad)
                     params.append(Param("pose", f"{group}[{i}].{kp.get('phase', i)}.{joint}",
                                         lo, hi, float(deg), where=(group, i), joint=joint))
     if not params:
