@@ -51,11 +51,24 @@ def _style(name: str = STYLE):
 
 def test_the_figures_are_the_simulations_own(swim):
     traj, _ = swim
+    from sim.metrics import hip_xy
+
     rep, _ = measure(traj, _style())
     s = traj.metadata["summary"]
-    assert rep.mean_speed_mps == pytest.approx(s["mean_speed_mps"], rel=0.02)
+    # the speed is the hips' along the lane over the report's steady cycles (the first two
+    # left out), the summary's over the cycles after the first: the crawl is still speeding up
+    # from rest in its second and third cycles (0.71 and 1.13 m/s, then 1.26-1.31 m/s), so the
+    # report's is the higher (1.298 against the summary's 1.256 at 25 m). Taken again from the
+    # trajectory over the report's own window:
+    a, b = rep.steady["from_s"], rep.steady["to_s"]
+    xy = hip_xy(traj)
+    at = [np.array([np.interp(x, traj.t, xy[:, k]) for k in range(2)]) for x in (a, b)]
+    assert rep.mean_speed_mps == pytest.approx(np.linalg.norm(at[1] - at[0]) / (b - a),
+                                               rel=0.002)
+    assert s["mean_speed_mps"] < rep.mean_speed_mps < 1.05 * s["mean_speed_mps"]
     assert rep.stroke_rate_cpm == pytest.approx(s["stroke_rate_cpm"], rel=0.02)
-    assert rep.stroke_length_m == pytest.approx(s["stroke_length_m"], rel=0.03)
+    assert rep.stroke_length_m == pytest.approx(rep.mean_speed_mps * 60.0 / rep.stroke_rate_cpm,
+                                                rel=0.002)
     assert rep.distance_m == pytest.approx(s["distance_m"], abs=0.01)
     assert rep.cycle_s == traj.metadata["cycle_duration_s"]
     assert rep.period_s == pytest.approx(rep.cycle_s, rel=0.01)
@@ -83,9 +96,15 @@ def test_the_table_has_every_phase_of_the_style(swim):
     assert cells[("r_elbow_flexion", "pull")].arm == "r"
     assert cells[("r_knee_flexion", "pull")].arm == "l"
     # and the values are the trajectory's joint angles in degrees: the left shoulder is
-    # overhead at the entry and back by the hip in the push
-    assert cells[("l_shoulder_flexion", "entry")].mean_deg > 120
+    # overhead at the entry and back by the hip in the push. The crawl's shoulder is a ball
+    # joint whose angles are the Euler angles of the upper arm (sim/ball.py: flexion, then
+    # abduction, then rotation): the arm overhead is abduction near 150 with flexion near 0
+    # (the entry's targets 5.4 / 152.7 / -67.9; measured 7 / 133 at 25 m), the arm by the hip
+    # both near 0 (measured 11 / -11 in the push)
+    assert cells[("l_shoulder_abduction", "entry")].mean_deg > 120
+    assert abs(cells[("l_shoulder_flexion", "entry")].mean_deg) < 30
     assert cells[("l_shoulder_flexion", "push")].mean_deg < 30
+    assert cells[("l_shoulder_abduction", "push")].mean_deg < 30
 
 
 def test_the_json_summary_and_the_files(made):
