@@ -171,15 +171,20 @@ def test_a_coach_drags_a_limb_saves_the_style_and_swims_it(browser, srv):
     page.on("pageerror", lambda e: errors.append(str(e)))
     page.goto(srv.url + "/editor")
     page.wait_for_selector("#joints input", timeout=60_000)
-    page.click("#poses button:nth-child(3)")  # the pull
-    page.wait_for_function("document.getElementById('pose-name').textContent.includes('pull')")
+    # the shipped crawl's catch is straight-armed: the coach bends it to a high-elbow catch
+    from app.web import editor
+
+    poses = editor.base_data(REPO / "sample_configs" / "styles" / "front_crawl.yaml")["key_poses"]
+    catch = next(i for i, p in enumerate(poses) if p["phase"] == "catch")
+    page.click(f"#poses button:nth-child({catch + 1})")
+    page.wait_for_function("document.getElementById('pose-name').textContent.includes('catch')")
     slider = "#joints input[data-joint=l_elbow_flexion]"
     before = float(page.locator(slider).input_value())
     # drag the left wrist's handle to where it is with the elbow bent 90 degrees
     bent = httpx.post(srv.url + "/api/editor/preview", json={
-        "base": "front_crawl", "pose": 2, "targets": {"2": {"l_elbow_flexion": 90}}},
+        "base": "front_crawl", "pose": catch, "targets": {str(catch): {"l_elbow_flexion": 90}}},
         timeout=30).json()["view"]["points"]["l_wrist"]
-    now = httpx.post(srv.url + "/api/editor/preview", json={"base": "front_crawl", "pose": 2},
+    now = httpx.post(srv.url + "/api/editor/preview", json={"base": "front_crawl", "pose": catch},
                      timeout=30).json()["view"]["points"]["l_wrist"]
     to_px = page.evaluate("""([a, b]) => { const c = document.getElementById('pose-canvas');
         const r = c.getBoundingClientRect(); const s = c.height / 2.8;
@@ -197,26 +202,26 @@ def test_a_coach_drags_a_limb_saves_the_style_and_swims_it(browser, srv):
     assert abs(float(page.locator(slider).input_value()) - 90) <= 5
     shoot_editor = SHOTS / "editor-laptop.png"
     page.screenshot(path=str(shoot_editor))
-    page.fill("#save-form input[name=name]", "crawl, bent pull")
+    page.fill("#save-form input[name=name]", "crawl, high-elbow catch")
     page.fill("#save-form input[name=athlete]", "Mia Example")
     page.click("#save")
     page.wait_for_selector("#saved:not([hidden])", timeout=20_000)
     lib = httpx.get(srv.url + "/api/library/styles", timeout=10).json()
-    assert [s["name"] for s in lib] == ["crawl, bent pull"]
+    assert [s["name"] for s in lib] == ["crawl, high-elbow catch"]
     text = httpx.get(f"{srv.url}/api/library/styles/{lib[0]['id']}/file", timeout=10).text
     assert "l_elbow_flexion: 9" in text  # about 90, as dragged
     page.click("#swim-live")
     page.wait_for_url("**/simulations/*", timeout=30_000)
     page.wait_for_function("document.getElementById('stream').naturalWidth === 960",
                            timeout=90_000)
-    assert "Crawl, bent pull" in page.locator("h1").inner_text()
+    assert "Crawl, high-elbow catch" in page.locator("h1").inner_text()
     page.click("#discard")
     assert not errors, errors
     page.close()
     tablet = browser.new_page(viewport={"width": 1024, "height": 768})
     tablet.goto(srv.url + "/editor")
     tablet.wait_for_selector("#joints input", timeout=60_000)
-    tablet.click("#poses button:nth-child(3)")
+    tablet.click(f"#poses button:nth-child({catch + 1})")
     tablet.wait_for_timeout(1000)
     tablet.screenshot(path=str(SHOTS / "editor-tablet.png"))
     tablet.close()
