@@ -30,13 +30,14 @@ def test_a_drag_turns_the_joint_toward_the_point_within_its_limits(make_client):
     bent = c.post("/api/editor/preview", json={"base": "front_crawl", "pose": CATCH, "targets": {
         str(CATCH): {"l_elbow_flexion": 90}}}).json()["view"]["points"]["l_wrist"]
     assert math.dist(bent, wrist) > 0.2
-    r = c.post("/api/editor/drag", json={"base": "front_crawl", "pose": CATCH, "keypoint": "l_wrist",
-                                         "to": bent}).json()
+    r = c.post("/api/editor/drag", json={"base": "front_crawl", "pose": CATCH,
+                                         "keypoint": "l_wrist", "to": bent}).json()
     assert r["joint"] == "l_elbow_flexion" and r["degrees"] == pytest.approx(90, abs=3), r
     assert r["targets"] == {str(CATCH): {"l_elbow_flexion": r["degrees"]}}
     assert math.dist(r["view"]["points"]["l_wrist"], bent) < 0.02
     # a point the forearm cannot reach: the joint stops at its limit
-    far = c.post("/api/editor/drag", json={"base": "front_crawl", "pose": CATCH, "keypoint": "l_wrist",
+    far = c.post("/api/editor/drag", json={"base": "front_crawl", "pose": CATCH,
+                                           "keypoint": "l_wrist",
                                            "to": [elbow[0] - 5.0, elbow[1] + 5.0]}).json()
     assert 0.0 <= far["degrees"] <= 150.0
     # a value beyond the limit, as a slider could not send it: refused, saying which
@@ -44,8 +45,8 @@ def test_a_drag_turns_the_joint_toward_the_point_within_its_limits(make_client):
                                               "targets": {str(CATCH): {"l_elbow_flexion": 200}}})
     assert bad.status_code == 422
     assert "outside the limits of l_elbow_flexion [0, 150]" in bad.json()["detail"]
-    r = c.post("/api/editor/drag", json={"base": "front_crawl", "pose": CATCH, "keypoint": "r_wrist",
-                                         "to": [0, 0]})
+    r = c.post("/api/editor/drag", json={"base": "front_crawl", "pose": CATCH,
+                                         "keypoint": "r_wrist", "to": [0, 0]})
     assert r.status_code == 422 and "drag the left ones" in r.json()["detail"]
 
 
