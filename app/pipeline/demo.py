@@ -104,9 +104,24 @@ def run_demo(out_dir: Path, distance_m: float = 15.0, size: tuple[int, int] = (1
             "median_error_px": _round(err["median_px"], 3),
             "p95_error_px": _round(err["p95_px"], 3),
             "faults": [f.text for f in rep.faults],
-            "fault_found": bool(top and top.joint in FAULT_ANGLES and top.diff_deg > 0),
+            "fault_found": bool(top and top.joint in FAULT_ANGLES and _more_bent(top)),
             "report_html": str(comparison / rep.outputs["report_html"]),
             "total_s": round(time.perf_counter() - start, 1)}
+
+
+def _more_bent(fault) -> bool:
+    """Whether ``fault`` says its angle is above the reference's (for an elbow: more bent), read
+    as the comparison reads it (app.analysis.compare.coach_text): an angle compared by magnitude
+    (analysis.yaml: the elbows, bent either way) is above where its size is, when both have
+    the same sign; else where the difference is positive. (As seen from the side a high-elbow
+    pull, the humerus turned inward, bends the elbow negative: the demo's fault, 40 degrees more
+    bent, is then a negative difference.)"""
+    from app.analysis.config import AnalysisConfig
+
+    a = AnalysisConfig.load().angles[fault.joint]
+    if a.by_magnitude and np.sign(fault.observed_deg) == np.sign(fault.reference_deg):
+        return abs(fault.observed_deg) > abs(fault.reference_deg)
+    return fault.diff_deg > 0
 
 
 def _edited_style(out: Path, joint: str, delta_deg: float, key_poses: tuple[str, ...]) -> None:
