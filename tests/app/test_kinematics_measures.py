@@ -455,12 +455,12 @@ def test_the_cli_prints_the_table_and_writes_every_figure(tmp_path):
 
 
 def test_a_style_named_by_its_folder_gets_its_strokes_rows(tmp_path):
-    """``--style human_float/butterfly``: the butterfly's own rows (toe range) are filled, as
+    """``--style thesis_float/butterfly``: the butterfly's own rows (toe range) are filled, as
     for ``butterfly``."""
     from app.pipeline.stroke_table import markdown
     from sim import SwimConfig, simulate
 
     fig = km.measure_all(simulate(SwimConfig(style="butterfly", distance_m=12.0)))
-    row = next(line for line in markdown({"human_float/butterfly": fig}).splitlines()
+    row = next(line for line in markdown({"thesis_float/butterfly": fig}).splitlines()
                if line.startswith("| butterfly toe vertical range"))
     assert row.split("|")[2].strip() not in ("", "n/a"), row
