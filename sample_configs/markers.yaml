@@ -8,6 +8,8 @@
 # pixel, and it shows unless another body part lies more than pull_m in front of the keypoint,
 # which is also the truth file's visibility test. Hues 20 degrees apart at full saturation,
 # keypoints that are neighbours on the body given hues far apart.
+# radius_m 0.05 (was 0.035): at 640x360 through the deck camera (7 m) a 3.5 cm marker was ~2 px across
+# after the model's resize, and the resize blended it into its palette neighbours' colours.
 radius_m: 0.05
 pull_m: 0.15
 colors_rgb:

@@ -31,5 +31,9 @@ swaps:
 smoothing:
   # butterworth: zero-lag (forward-backward) low-pass, vision/smoothing.py; none: raw.
   filter: butterworth
-  cutoff_hz: 6.0
+  # 10 Hz: a front crawl's recovering hand, at 50 strokes/min, has motion up to 8-10 Hz; 6 Hz
+  # (Winter's cutoff for walking) moved the simulated crawl's wrists and hands 7.1 px at the
+  # 95th percentile at 640x360 through the deck camera and made its straight-arm recovery
+  # look 40% straighter than it was (10 Hz: 1.9 px).
+  cutoff_hz: 10.0
   order: 2

@@ -129,8 +129,12 @@ def test_markers_sit_on_the_truth(swim, name):
         f = cam.K[0, 0]
         dist = np.linalg.norm(kp3[k] - cam.position_m)
         full = np.pi * (f * pal.radius_m / max(dist - pal.pull_m, 0.1)) ** 2
-        if stats[j, cv2.CC_STAT_AREA] < 0.8 * full:
-            continue  # partly hidden
+        w, h = stats[j, cv2.CC_STAT_WIDTH], stats[j, cv2.CC_STAT_HEIGHT]
+        if stats[j, cv2.CC_STAT_AREA] < 0.9 * full or abs(w - h) > max(2, 0.1 * max(w, h)):
+            continue  # partly hidden: less than a disc's area, or not round (cut straight)
+        centre = cam.position_m + (kp3[k] - cam.position_m) * (1 - pal.pull_m / dist)
+        if cam.medium == "water" and centre[2] > -pal.radius_m:
+            continue  # cut by the surface: an underwater camera sees nothing above it
         assert np.hypot(*(cent[j] - (u, v))) < 1.5, n
         checked += 1
     assert checked >= 6, checked

@@ -117,7 +117,7 @@ def frame():
 
 def test_palette_has_every_skeleton_colour_in_skeleton_order():
     p = load_palette()
-    assert p.radius_m == pytest.approx(0.035) and p.pull_m == pytest.approx(0.15)
+    assert p.radius_m == pytest.approx(0.05) and p.pull_m == pytest.approx(0.15)
     assert p.rgb.shape == (18, 3) and p.rgb.dtype == np.uint8
     assert p.rgb[SKELETON.index("head")].tolist() == [255, 0, 0]
     assert p.rgb[SKELETON.index("r_toe")].tolist() == [255, 0, 85]
@@ -132,9 +132,9 @@ def test_palette_has_every_skeleton_colour_in_skeleton_order():
     ("  head: [255, 0, 0]", "  head: [255, 0, 0.5]", r"colors_rgb\.head\.2"),
     ("  head: [255, 0, 0]", "  nose: [255, 0, 0]", r"'nose' is not a skeleton name"),
     ("  neck: [0, 255, 255]", "  neck: [255, 0, 0]", r"colors_rgb\.neck: the same colour as head"),
-    ("radius_m: 0.035", "radius_m: 0", r"radius_m: Input should be greater than 0"),
+    ("radius_m: 0.05", "radius_m: 0", r"radius_m: Input should be greater than 0"),
     ("pull_m: 0.15", "pull_m: -0.1", r"pull_m: Input should be greater than 0"),
-    ("radius_m: 0.035", "radius_m: 0.2", r"radius_m: 0.2 m is not smaller than pull_m"),
+    ("radius_m: 0.05", "radius_m: 0.2", r"radius_m: 0.2 m is not smaller than pull_m"),
 ])
 def test_a_bad_palette_is_rejected_with_file_and_line(edited_config, old, new, message):
     path, line = edited_config("markers.yaml", old, new)

@@ -250,7 +250,7 @@ def test_low_frame_rate_is_left_unsmoothed():
     T = 20
     true = truth(T)
     noisy = true + np.random.default_rng(1).normal(0, 1.0, true.shape)
-    t = np.arange(T) / 10.0  # 10 fps: nothing above 5 Hz < cutoff_hz 6 Hz is sampled
+    t = np.arange(T) / 10.0  # 10 fps: nothing above 5 Hz is sampled, below cutoff_hz (10 Hz)
     track, rep = build_track([[pose(noisy[i])] for i in range(T)], t, names=SKELETON)
     assert not rep.smoothed
     np.testing.assert_allclose(track.keypoints, noisy)

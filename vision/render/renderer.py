@@ -25,6 +25,7 @@ import numpy as np
 from vision.camera import Camera
 from vision.errors import VisionError
 from vision.keypoints import skeleton
+from vision.markers import load_palette
 from vision.pool import PoolConfig
 from vision.render import optics
 from vision.render.config import RenderConfig
@@ -49,8 +50,6 @@ log = logging.getLogger(__name__)
 #: facets.
 VISIBILITY_MARGIN_M = 0.025
 ZFAR_M = 200.0  # the GL far plane: beyond any pool
-#: pull_m and radius_m when no markers are drawn: the sample palette's.
-DEFAULT_PULL_M, DEFAULT_RADIUS_M = 0.15, 0.035
 #: Memory one frame takes per canvas pixel (bytes): the framebuffer as read, the shading pass,
 #: the water view's per-pixel rays, the output image and depth, the lens remap. Measured
 #: (peak RSS, both sample cameras, markers, no multisampling): 2560x1440 and 3840x2160 differ by
@@ -187,8 +186,10 @@ class Renderer:
                  size: tuple[int, int] | None = None, markers=None):
         self.camera = optics.scaled_camera(camera, size)
         self.motion, self.pool, self.cfg = motion, pool, cfg
-        self.pull_m = float(markers.pull_m) if markers is not None else DEFAULT_PULL_M
-        self.radius_m = float(markers.radius_m) if markers is not None else DEFAULT_RADIUS_M
+        # pull_m and radius_m (the truth's visibility test) from the palette drawn, else the
+        # sample palette's (sample_configs/markers.yaml, their one source)
+        sizes = markers if markers is not None else load_palette()
+        self.pull_m, self.radius_m = float(sizes.pull_m), float(sizes.radius_m)
         names = skeleton()
         missing = [n for n in names if n not in motion.keypoint_names]
         if missing:
