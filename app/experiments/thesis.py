@@ -2,7 +2,8 @@
 against voxel resolution (figures 5.1, 5.2), time to the goal against the cycle duration for
 butterfly, front crawl and backstroke at 25 and 50 m (5.3-5.5), and the breathing patterns over
 100 m (5.6). Each in three settings (:data:`SETTINGS`): today's drag law, the thesis' drag law
-(``--fluid thesis``), and the thesis' own swimmer: its drag law, joint set (Table 3.1) and lungs
+(``--fluid thesis``), both with the thesis' lungs and the styles tuned at them
+(sample_configs/styles/thesis_float/), and the thesis' own swimmer: its drag law, joint set (Table 3.1) and lungs
 (610/710 kg/m^3) with the thesis' versions of the styles (sample_configs/styles/thesis/), which
 Table 3.1 admits (today's styles reach beyond its shoulder). Each is one sweep
 (:mod:`app.experiments.sweep`) in its own folder under ``out``, so an interrupted set resumes;
@@ -52,7 +53,11 @@ class Setting:
                 if (styles_dir() / f"{self.style(s)}.yaml").exists()]
 
 
-SETTINGS = (Setting("surface", "surface"), Setting("thesis", "thesis"),
+# The first two: today's joints with the styles tuned at the thesis' float (610/710 lungs,
+# sample_configs/styles/thesis_float/), the swimmer docs/experiments.md was measured with; the
+# shipped styles, tuned at the human float since, are not in these sweeps yet
+SETTINGS = (Setting("surface", "surface", lungs_preset="thesis", styles_under="thesis_float"),
+            Setting("thesis", "thesis", lungs_preset="thesis", styles_under="thesis_float"),
             Setting("thesis_swimmer", "thesis", joint_set="thesis", lungs_preset="thesis",
                     styles_under="thesis"))
 # docs/experiments.md: what follows this line is written by hand and kept when the tables are
@@ -66,7 +71,7 @@ class Experiment:
     spec: SweepSpec
 
 
-def adaptive_style(out: Path, style: str = "butterfly") -> Path:
+def adaptive_style(out: Path, style: str) -> Path:
     """``style`` with adaptive gains switched on (reference: its own cycle, exponent 1),
     written under ``out`` (the same file every time, so its sweep resumes)."""
     import yaml
@@ -75,7 +80,7 @@ def adaptive_style(out: Path, style: str = "butterfly") -> Path:
 
     data = yaml.safe_load(style_path(style).read_text())
     data["adaptive_gains"] = {"reference_cycle_s": data["cycle_duration_s"], "exponent": 1.0}
-    path = Path(out) / "styles" / f"{style}_adaptive.yaml"
+    path = Path(out) / "styles" / f"{Path(style).name}_adaptive.yaml"
     path.parent.mkdir(parents=True, exist_ok=True)
     text = yaml.safe_dump(data, sort_keys=False)
     if not path.exists() or path.read_text() != text:
@@ -103,10 +108,13 @@ def experiments(out: Path) -> list[Experiment]:
             out.append(Experiment("5.6", f"{st.name}/breathing_{style}_100m",
                                   SweepSpec("breathing", st.style(style), BREATHING[style],
                                             100.0, st.fluid, water=long_water, **kw)))
-    # the thesis' proposal (5.2): gains that follow the cycle, against figure 5.3's sweep
+    # the thesis' proposal (5.2): gains that follow the cycle, against figure 5.3's sweep (the
+    # first setting's butterfly)
+    first = SETTINGS[0]
     out.append(Experiment("5.3 (adaptive gains)", "surface/cycle_butterfly_adaptive_25m",
-                          SweepSpec("cycle", str(adaptive_style(out_dir)), CYCLES, 25.0,
-                                    "surface", voxels_per_axis=9, water=long_water)))
+                          SweepSpec("cycle", str(adaptive_style(out_dir, first.style("butterfly"))),
+                                    CYCLES, 25.0, first.fluid, voxels_per_axis=9,
+                                    water=long_water, lungs_preset=first.lungs_preset)))
     return out
 
 

@@ -31,7 +31,7 @@ def edited_style(tmp_path, style: str, joint: str, delta_deg: float,
     for pose in data["key_poses"]:
         if phases is None or pose["phase"] in phases:
             pose["targets"][joint] = pose["targets"].get(joint, 0.0) + delta_deg
-    path = tmp_path / f"{style}_{joint}_{delta_deg:+g}.yaml"
+    path = tmp_path / f"{Path(style).name}_{joint}_{delta_deg:+g}.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     return path
 

@@ -253,7 +253,10 @@ def test_the_thesis_set_covers_chapter_5_and_simulate_accepts_every_run(tmp_path
     cyc = [e.spec for e in exps if e.spec.kind == "cycle" and "adaptive" not in e.folder
            and e.spec.joint_set is None]
     assert {(s.style, s.distance_m) for s in cyc} == {
-        (st, d) for st in ("butterfly", "front_crawl", "backstroke") for d in (25.0, 50.0)}
+        (f"thesis_float/{st}", d) for st in ("butterfly", "front_crawl", "backstroke")
+        for d in (25.0, 50.0)}
+    # today's joints with the styles tuned at the thesis' lungs (docs/experiments.md's swimmer)
+    assert {s.lungs_preset for s in cyc} == {"thesis"}
     assert all(s.voxels_per_axis == 9 for s in cyc)  # the thesis' resolution for these
 
 
