@@ -81,7 +81,8 @@ class Controller:
         self._cycle_s = style.cycle_duration_s
         self._t0, self._cycles_before = 0.0, 0
         self._next: tuple[int, float] | None = None
-        self.roll_error = 0.0
+        self.roll_error = 0.0  # the pelvis' roll off the key-pose's (orientation + body_roll)
+        self.roll_off_rad = 0.0  # the pelvis' roll off the style's orientation alone (flips)
         self.heading = 0.0  # the pelvis' heading averaged over the last cycle (rad, from +x)
         self.yaw_error = 0.0  # goal heading minus that
         self.cross_track_m = 0.0  # the head's distance from the line, > 0 to the left
@@ -186,6 +187,8 @@ class Controller:
             if k == 0:
                 self.pose_index = i
         roll, _ = w.roll_pitch_deg()
+        # how far over the swimmer is: from its orientation, whatever roll the key-pose holds
+        self.roll_off_rad = wrap_angle(math.radians(roll) - self.roll_ref)
         # the key-pose's own roll (left side up: a larger angle prone, a smaller one supine)
         wanted = self.style.body_roll_rad[self.pose_index] if self.style.body_roll_rad else 0.0
         ref = self.roll_ref + (wanted if self.roll_ref == 0.0 else -wanted)
@@ -295,7 +298,7 @@ def identify_turn_rates(make_world: Callable[[], World], style: Style,
         h = np.empty_like(t)
         for step in range(n_settle + len(t)):
             c.update()
-            if abs(c.roll_error) > max_roll_rad:
+            if abs(c.roll_off_rad) > max_roll_rad:
                 return None
             if step >= n_settle:
                 t[step - n_settle] = world.data.time

@@ -402,7 +402,7 @@ class _StopRules:
 
     def check(self, c: Controller) -> tuple[str, str] | None:
         s, t = self.s, self.world.data.time
-        roll = math.degrees(abs(c.roll_error))
+        roll = math.degrees(abs(c.roll_off_rad))
         if roll > self.flip_deg:
             return "flipped", (f"rolled over at {t:.1f} s: the pelvis {roll:.0f} deg from "
                                f"{self.orientation} (limit {self.flip_deg:g})")
