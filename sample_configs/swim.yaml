@@ -77,12 +77,17 @@ steering:
   # same bend turns the crawl clockwise and the butterfly counter-clockwise): short open-loop
   # swims from rest, one without steering (the style's own turn rate, taken out ahead) and two
   # per pattern, held at +1 and -1, the heading's slope fitted after identify_settle_s over
-  # identify_measure_s. A pattern whose swims roll beyond identify_max_roll_fraction of the flip
-  # limit is tried at half its offsets, then not used; so is one turning slower than
+  # identify_measure_s. A swim that rolls beyond identify_max_roll_fraction of the flip limit
+  # gives the slope measured until then, if at least identify_min_measure_s of it (held
+  # open-loop, a strong pattern spins the swimmer until it rolls: the crawl with knees bent 40
+  # turns 30 deg/s with the waist bent); a pattern whose swims roll sooner is tried at the next
+  # of identify_scales (fractions of its offsets), then not used; so is one turning slower than
   # min_turn_rate_deg_s.
   identify_settle_s: 3.0
   identify_measure_s: 5.0
   identify_max_roll_fraction: 0.8
+  identify_min_measure_s: 1.5
+  identify_scales: [1.0, 0.5, 0.25]
   min_turn_rate_deg_s: 0.5
   # The steering starts this long after the start. From rest the swimmer pivots on its arms
   # (a command the measured rates call a left turn can turn it right), but a target off the

@@ -278,15 +278,17 @@ def identify_turn_rates(make_world: Callable[[], World], style: Style,
                         breathing: Breathing, feedback: Feedback,
                         start_xy_m: tuple[float, float], settle_s: float,
                         measure_s: float, max_roll_rad: float,
-                        scales: tuple[float, ...] = (1.0, 0.5)) -> TurnRates:
+                        scales: tuple[float, ...], min_measure_s: float) -> TurnRates:
     """How fast each steering pattern turns this style.
 
     Short open-loop swims from rest (``make_world`` places a fresh swimmer), balance on: one
     without steering (the style's own turn rate), and per pattern two, the pattern held at
     +scale and at -scale; the turn rate is the heading's slope (a line fitted after
-    ``settle_s``, over ``measure_s``), the pattern's half the difference of its two. A pattern
-    whose swims roll beyond ``max_roll_rad`` is tried at the next smaller scale; one that rolls
-    so at every scale gets no rate (0).
+    ``settle_s``, over ``measure_s``), the pattern's half the difference of its two. A swim
+    that rolls beyond ``max_roll_rad`` gives the slope measured until then if that is at least
+    ``min_measure_s`` long (held open-loop, a pattern that turns the swimmer fast spins it until
+    it rolls, which full command never does in the swim); a pattern whose swims roll sooner is
+    tried at the next of ``scales``; one that rolls so at every scale gets no rate (0).
     """
 
     def run(steer: tuple[str, float] | None) -> float | None:
@@ -296,15 +298,20 @@ def identify_turn_rates(make_world: Callable[[], World], style: Style,
         n_settle = round(settle_s / world.dt_s)
         t = np.empty(round(measure_s / world.dt_s))
         h = np.empty_like(t)
+        n = 0  # samples measured
         for step in range(n_settle + len(t)):
             c.update()
             if abs(c.roll_off_rad) > max_roll_rad:
-                return None
+                break
             if step >= n_settle:
-                t[step - n_settle] = world.data.time
-                h[step - n_settle] = pelvis_heading(world)
+                t[n], h[n] = world.data.time, pelvis_heading(world)
+                n += 1
             world.step()
-        return float(np.polyfit(t, np.unwrap(h), 1)[0])
+        # rolled over: the rate measured until then, if long enough (an open-loop swim that
+        # turns for seconds rolls as it spins, whatever the pattern), else none
+        if n * world.dt_s < min(min_measure_s, measure_s):
+            return None
+        return float(np.polyfit(t[:n], np.unwrap(h[:n]), 1)[0])
 
     own = run(None)
     rates: dict[str, float] = {}

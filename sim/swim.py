@@ -49,6 +49,8 @@ class SteeringSettings(Strict):
     identify_settle_s: Annotated[float, Field(ge=0)]
     identify_measure_s: Annotated[float, Field(gt=1)]
     identify_max_roll_fraction: Annotated[float, Field(gt=0, le=1)]
+    identify_min_measure_s: Annotated[float, Field(gt=0)]
+    identify_scales: list[Annotated[float, Field(gt=0, le=1)]] = Field(min_length=1)
     min_turn_rate_deg_s: Annotated[float, Field(ge=0)]
     steer_from_s: Annotated[float, Field(ge=0)]
 
@@ -294,7 +296,8 @@ def setup_swim(config: SwimConfig) -> SwimSetup:
     rates = _turn_rates(key, lambda: identify_turn_rates(
         fresh_world, style, breathing, feedback, tuple(start),
         settings.steering.identify_settle_s, settings.steering.identify_measure_s,
-        math.radians(flip_deg * settings.steering.identify_max_roll_fraction)))
+        math.radians(flip_deg * settings.steering.identify_max_roll_fraction),
+        tuple(settings.steering.identify_scales), settings.steering.identify_min_measure_s))
     return SwimSetup(config, swimmer_cfg, water_cfg, settings, body, style, breathing,
                      feedback, start, target_rel, flip_deg, rates, fresh_world())
 
