@@ -69,9 +69,10 @@ lungs_preset: human  # tuned at the human float (swimmer.yaml lungs.presets; --l
 # - the cycle is 1.26 s (about 48 cycles/min, within the elite 45-55 of Craig & Pendergast
 #   1979); the kick-to-arm timing was left to the optimiser, not set to Maglischo's.
 # Steering: it holds the line at 25 and 45 m (at most 0.44 m off) and reaches (10, 10) m, but of
-# tests/sim/test_steering.py's five crawl edits applied to this file only two (elbow +40, ankle
-# -40) still reach 25 m (the test asks four): knee +40 and hip +30 stray 1 m off the line,
-# shoulder abduction +30 rolls over.
+# tests/sim/test_steering.py's five crawl edits applied to this file three (elbow +40, ankle
+# -40, shoulder abduction +30) reach 25 m (the test asks four): knee +40 and hip +30 stray 1 m
+# off the line (the shoulder edit was stopped as 'flipped' by the roll measured against the
+# key-pose's body_roll, fixed in sim/).
 #
 # Gains: the shoulder's servo at 0.354 of its default, which lowers its damping (kp dt
 # of the stable PD, docs/swimming.md "Servo speed") so that the arm can recover fast enough.
