@@ -89,6 +89,16 @@ steering:
   identify_min_measure_s: 1.5
   identify_scales: [1.0, 0.5, 0.25]
   min_turn_rate_deg_s: 0.5
+  # The same swims give each pattern's rate over every stroke cycle that starts before
+  # identify_settle_s (the heading's change over the cycle: the stroke's own yaw cancels),
+  # used in those cycles of the swim instead of the fitted rate: getting up to speed a pattern
+  # can turn the swimmer the other way (the crawl with hips flexed 30: the waist -12 deg/s in
+  # the second cycle, +4.5 fitted). The patterns are used in the order above, the next for
+  # what the one before cannot give, except that one turning faster than a pattern ahead of it
+  # by more than lead_deg_s times the places between them goes first: two patterns at full
+  # command can cancel (that crawl: the waist at -1 turns it -6.5 deg/s, the arms at +1 -10.7,
+  # both 0), but the breaststroke (waist -0.5, arms -1.3 deg/s) needs the waist first.
+  lead_deg_s: 2.5
   # The steering starts this long after the start. From rest the swimmer pivots on its arms
   # (a command the measured rates call a left turn can turn it right), but a target off the
   # lane needs the turn early (measured: 0 overshoots the (10, 10) turn, 3 misses it).

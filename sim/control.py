@@ -46,6 +46,9 @@ class Feedback:
     # pattern name -> DOF name -> offset (rad) at full command; left and right as written
     patterns: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
     min_turn_rate_rad_s: float = 0.0  # patterns that turn slower than this are not used
+    # a pattern is used before the ones listed ahead of it only if it turns faster than each by
+    # more than this (rad/s) times how many places it stands behind it
+    lead_rad_s: float = 0.0
     # no steering before this time: a swimmer at rest pivots on its arms, and the turn rates
     # are measured from then on
     steer_from_s: float = 0.0
@@ -97,24 +100,35 @@ class Controller:
         self._ctrl = np.zeros(len(order))
         self._roll_act = order.index(self._roll_dof) if self._roll_dof else None
         self._lo, self._hi = world.target_ranges()
-        # steering: one offset vector per usable pattern, signed so that +1 turns left, in the
-        # order of the settings (the first is used first, the next when it is not enough)
-        self._steer_parts: list[tuple[np.ndarray, float]] = []
-        self.turn_rate_rad_s = 0.0  # the turn rate at full command, all patterns together
+        # steering: per identified pattern its offset vector at full command (the pattern times
+        # the scale it was identified at) and its turn rates (rad/s, > 0 counter-clockwise at
+        # command +1) per stroke cycle: the early cycles' as identified cycle by cycle (from
+        # rest a pattern can turn the swimmer the other way than under way), then the steady
+        # one (self._rates[k]: the rates in cycle k, the last row for every later cycle)
+        self._steer_vecs: list[np.ndarray] = []
         self._fixed = None
+        self._rates = np.zeros((1, 0))
         if steer is not None:
             name, command = steer
             self._fixed = (self._pattern_vector(feedback.patterns[name], order) * command
                            if name else np.zeros(len(order)))
         elif turn_rates is not None:
+            cols = []
             for name, rate in turn_rates.rates_rad_s.items():
-                if abs(rate) < feedback.min_turn_rate_rad_s or name not in feedback.patterns:
+                if name not in feedback.patterns or turn_rates.scales.get(name, 0.0) <= 0:
                     continue
-                vec = (math.copysign(turn_rates.scales[name], rate)
-                       * self._pattern_vector(feedback.patterns[name], order))
-                self._steer_parts.append((vec, abs(rate)))
-                self.turn_rate_rad_s += abs(rate)
-        self._steering = self.turn_rate_rad_s > 0
+                self._steer_vecs.append(turn_rates.scales[name]
+                                        * self._pattern_vector(feedback.patterns[name], order))
+                cols.append((*turn_rates.early_rates_rad_s.get(name, ()), rate))
+            if cols:
+                n = max(len(c) for c in cols)  # pad each pattern's early rates with its steady
+                self._rates = np.array([[c[k] if k < len(c) - 1 else c[-1] for c in cols]
+                                        for k in range(n)])
+        self.commands = np.zeros(len(self._steer_vecs))  # each pattern's command, in [-1, 1]
+        self.turn_rate_rad_s = 0.0  # the turn rate at full command, all patterns together
+        # steer if some pattern turns the swimmer fast enough in some cycle
+        self._steering = bool(((np.abs(self._rates) >= feedback.min_turn_rate_rad_s)
+                               & (self._rates != 0)).any())
         # the heading averaged over one cycle: a ring buffer of unit vectors, one per step
         # (heading unit vector, the head's cross-track distance)
         self._ring = np.zeros((max(1, round(style.cycle_duration_s / world.dt_s)), 3))
@@ -203,11 +217,20 @@ class Controller:
         if self._fixed is not None:
             ctrl += self._fixed
         elif self._steering and t >= self.fb.steer_from_s:
+            rates = self._rates[min(self.cycle_index, len(self._rates) - 1)].copy()
+            rates[np.abs(rates) < self.fb.min_turn_rate_rad_s] = 0.0  # too slow to use
+            self.turn_rate_rad_s = float(np.abs(rates).sum())
             remaining = self._steer()
-            for vec, rate in self._steer_parts:
-                u = max(-1.0, min(1.0, remaining / rate))
-                ctrl += u * vec
-                remaining -= u * rate
+            # the first pattern first, the next for what it cannot give; but a pattern much
+            # faster than those ahead of it goes first (two patterns both at full command can
+            # cancel: the crawl with hips flexed 30 turns 6.5 deg/s with the waist at -1, 10.7
+            # with the arms at +1, and 0 with both)
+            lead = self.fb.lead_rad_s
+            for i in sorted(range(len(rates)), key=lambda i: lead * i - abs(rates[i])):
+                u = max(-1.0, min(1.0, remaining / rates[i])) if rates[i] else 0.0
+                self.commands[i] = u
+                ctrl += u * self._steer_vecs[i]
+                remaining -= u * rates[i]
         w.set_target_vector(np.clip(ctrl, self._lo, self._hi))
         if self._lungs:
             self.density = self.breathing.density(t)
@@ -248,7 +271,8 @@ class Controller:
         # before the swim made it worse: that rate changes as the swimmer gets up to speed)
         asked = fb.heading_gain_per_s * self.yaw_error + fb.heading_integral_per_s2 * (
             self._integral + self.yaw_error * dt)
-        command = asked / self.turn_rate_rad_s
+        total = self.turn_rate_rad_s  # none in a cycle where no pattern is fast enough
+        command = asked / total if total > 0 else math.copysign(math.inf, asked or 1.0)
         # integrate only while the command is not saturated (no wind-up)
         if abs(command) < 1.0 or command * self.yaw_error < 0:
             self._integral += self.yaw_error * dt
@@ -267,11 +291,13 @@ class TurnRates:
     """What :func:`identify_turn_rates` measured: the style's own turn rate and, per pattern,
     the rate (rad/s, > 0 counter-clockwise) at full command and the fraction of the pattern's
     offsets that full command means (1, or less where the whole pattern rolls the swimmer too
-    far)."""
+    far); ``early_rates_rad_s``, per pattern, the rate over each stroke cycle that starts
+    before the fit does (the swimmer getting up to speed), as far as measured."""
 
     own_rad_s: float
     rates_rad_s: Mapping[str, float]
     scales: Mapping[str, float]
+    early_rates_rad_s: Mapping[str, tuple[float, ...]] = field(default_factory=dict)
 
 
 def identify_turn_rates(make_world: Callable[[], World], style: Style,
@@ -288,10 +314,13 @@ def identify_turn_rates(make_world: Callable[[], World], style: Style,
     that rolls beyond ``max_roll_rad`` gives the slope measured until then if that is at least
     ``min_measure_s`` long (held open-loop, a pattern that turns the swimmer fast spins it until
     it rolls, which full command never does in the swim); a pattern whose swims roll sooner is
-    tried at the next of ``scales``; one that rolls so at every scale gets no rate (0).
+    tried at the next of ``scales``; one that rolls so at every scale gets no rate (0). The same
+    swims give the pattern's rate over each stroke cycle that starts before ``settle_s`` (the
+    heading's change over the cycle, so the stroke's own yaw cancels; half the difference of
+    the two swims'): from rest it can have the other sign.
     """
 
-    def run(steer: tuple[str, float] | None) -> float | None:
+    def run(steer: tuple[str, float] | None) -> tuple[float | None, list[float]]:
         world = make_world()
         c = Controller(world, style, breathing, (start_xy_m[0] + 10.0, start_xy_m[1]),
                        feedback, start_xy_m, steer=steer or ("", 0.0))
@@ -299,10 +328,19 @@ def identify_turn_rates(make_world: Callable[[], World], style: Style,
         t = np.empty(round(measure_s / world.dt_s))
         h = np.empty_like(t)
         n = 0  # samples measured
+        early: list[float] = []  # the rate over each whole cycle that starts before settle_s
+        cycle, t0, h0, unwrapped, last = 0, 0.0, 0.0, 0.0, pelvis_heading(world)
         for step in range(n_settle + len(t)):
             c.update()
             if abs(c.roll_off_rad) > max_roll_rad:
                 break
+            raw = pelvis_heading(world)
+            unwrapped += wrap_angle(raw - last)
+            last = raw
+            if c.cycle_index != cycle:
+                if t0 < settle_s:
+                    early.append((unwrapped - h0) / (world.data.time - t0))
+                cycle, t0, h0 = c.cycle_index, world.data.time, unwrapped
             if step >= n_settle:
                 t[n], h[n] = world.data.time, pelvis_heading(world)
                 n += 1
@@ -310,17 +348,21 @@ def identify_turn_rates(make_world: Callable[[], World], style: Style,
         # rolled over: the rate measured until then, if long enough (an open-loop swim that
         # turns for seconds rolls as it spins, whatever the pattern), else none
         if n * world.dt_s < min(min_measure_s, measure_s):
-            return None
-        return float(np.polyfit(t[:n], np.unwrap(h[:n]), 1)[0])
+            return None, early
+        return float(np.polyfit(t[:n], np.unwrap(h[:n]), 1)[0]), early
 
-    own = run(None)
+    own, _ = run(None)
     rates: dict[str, float] = {}
     used: dict[str, float] = {}
+    early: dict[str, tuple[float, ...]] = {}
     for name in feedback.patterns:
         rates[name], used[name] = 0.0, 0.0
         for scale in scales:
-            up, down = run((name, scale)), run((name, -scale))
+            (up, up_early), (down, down_early) = run((name, scale)), run((name, -scale))
             if up is not None and down is not None:
                 rates[name], used[name] = 0.5 * (up - down), scale
+                # as many cycles as both swims measured (one may roll over sooner)
+                early[name] = tuple(0.5 * (a - b) for a, b in zip(up_early, down_early,
+                                                                  strict=False))
                 break
-    return TurnRates(own or 0.0, rates, used)
+    return TurnRates(own or 0.0, rates, used, early)

@@ -52,6 +52,7 @@ class SteeringSettings(Strict):
     identify_min_measure_s: Annotated[float, Field(gt=0)]
     identify_scales: list[Annotated[float, Field(gt=0, le=1)]] = Field(min_length=1)
     min_turn_rate_deg_s: Annotated[float, Field(ge=0)]
+    lead_deg_s: Annotated[float, Field(ge=0)]
     steer_from_s: Annotated[float, Field(ge=0)]
 
 
@@ -106,6 +107,7 @@ class SwimSettings(Strict):
             patterns={name: {dof: math.radians(v) for dof, v in p.items()}
                       for name, p in st.patterns.items()},
             min_turn_rate_rad_s=math.radians(st.min_turn_rate_deg_s),
+            lead_rad_s=math.radians(st.lead_deg_s),
             steer_from_s=st.steer_from_s)
 
 
@@ -363,6 +365,8 @@ def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory
                   "turn_rates_deg_s": {k: math.degrees(v)
                                        for k, v in rates.rates_rad_s.items()},
                   "scales": dict(rates.scales),
+                  "early_turn_rates_deg_s": {k: [math.degrees(r) for r in v]
+                                             for k, v in rates.early_rates_rad_s.items()},
                   "used": [k for k, v in rates.rates_rad_s.items()
                            if abs(v) >= feedback.min_turn_rate_rad_s]},
         config={"swim": config.model_dump(mode="json"),
