@@ -68,11 +68,12 @@ lungs_preset: human  # tuned at the human float (swimmer.yaml lungs.presets; --l
 #   fluid model; its downbeat is the slower half of the leg cycle.
 # - the cycle is 1.26 s (about 48 cycles/min, within the elite 45-55 of Craig & Pendergast
 #   1979); the kick-to-arm timing was left to the optimiser, not set to Maglischo's.
-# Steering: it holds the line at 25 and 45 m (at most 0.44 m off) and reaches (10, 10) m, but of
-# tests/sim/test_steering.py's five crawl edits applied to this file three (elbow +40, ankle
-# -40, shoulder abduction +30) reach 25 m (the test asks four): knee +40 and hip +30 stray 1 m
-# off the line (the shoulder edit was stopped as 'flipped' by the roll measured against the
-# key-pose's body_roll, fixed in sim/).
+# Steering: it holds the line at 25 and 45 m (at most 0.44 m off) and reaches (10, 10) m; of
+# tests/sim/test_steering.py's five crawl edits applied to this file four (elbow +40, ankle
+# -40, shoulder abduction +30, hip +30) reach 25 m (the test asks four): knee +40 strays 1 m
+# off the line at 9 s (its own turning grows to ~20 deg/s under way). Hip +30 reaches since
+# the steering uses the per-cycle turn rates while getting up to speed and the arms first
+# (steering.lead_deg_s in swim.yaml).
 #
 # Gains: the shoulder's servo at 0.354 of its default, which lowers its damping (kp dt
 # of the stable PD, docs/swimming.md "Servo speed") so that the arm can recover fast enough.
