@@ -49,7 +49,10 @@ class SteeringSettings(Strict):
     identify_settle_s: Annotated[float, Field(ge=0)]
     identify_measure_s: Annotated[float, Field(gt=1)]
     identify_max_roll_fraction: Annotated[float, Field(gt=0, le=1)]
+    identify_min_measure_s: Annotated[float, Field(gt=0)]
+    identify_scales: list[Annotated[float, Field(gt=0, le=1)]] = Field(min_length=1)
     min_turn_rate_deg_s: Annotated[float, Field(ge=0)]
+    lead_deg_s: Annotated[float, Field(ge=0)]
     steer_from_s: Annotated[float, Field(ge=0)]
 
 
@@ -104,6 +107,7 @@ class SwimSettings(Strict):
             patterns={name: {dof: math.radians(v) for dof, v in p.items()}
                       for name, p in st.patterns.items()},
             min_turn_rate_rad_s=math.radians(st.min_turn_rate_deg_s),
+            lead_rad_s=math.radians(st.lead_deg_s),
             steer_from_s=st.steer_from_s)
 
 
@@ -294,7 +298,8 @@ def setup_swim(config: SwimConfig) -> SwimSetup:
     rates = _turn_rates(key, lambda: identify_turn_rates(
         fresh_world, style, breathing, feedback, tuple(start),
         settings.steering.identify_settle_s, settings.steering.identify_measure_s,
-        math.radians(flip_deg * settings.steering.identify_max_roll_fraction)))
+        math.radians(flip_deg * settings.steering.identify_max_roll_fraction),
+        tuple(settings.steering.identify_scales), settings.steering.identify_min_measure_s))
     return SwimSetup(config, swimmer_cfg, water_cfg, settings, body, style, breathing,
                      feedback, start, target_rel, flip_deg, rates, fresh_world())
 
@@ -360,6 +365,8 @@ def simulate(config: SwimConfig, progress: Progress | None = None) -> Trajectory
                   "turn_rates_deg_s": {k: math.degrees(v)
                                        for k, v in rates.rates_rad_s.items()},
                   "scales": dict(rates.scales),
+                  "early_turn_rates_deg_s": {k: [math.degrees(r) for r in v]
+                                             for k, v in rates.early_rates_rad_s.items()},
                   "used": [k for k, v in rates.rates_rad_s.items()
                            if abs(v) >= feedback.min_turn_rate_rad_s]},
         config={"swim": config.model_dump(mode="json"),
@@ -402,7 +409,7 @@ class _StopRules:
 
     def check(self, c: Controller) -> tuple[str, str] | None:
         s, t = self.s, self.world.data.time
-        roll = math.degrees(abs(c.roll_error))
+        roll = math.degrees(abs(c.roll_off_rad))
         if roll > self.flip_deg:
             return "flipped", (f"rolled over at {t:.1f} s: the pelvis {roll:.0f} deg from "
                                f"{self.orientation} (limit {self.flip_deg:g})")
