@@ -100,7 +100,10 @@ def test_through_a_side_camera_the_same_events(style, events):
                         height=kp[..., 2])
     dt = float(np.median(np.diff(tr.t)))
     for name in events:
-        a, b = ev3[name], ev2[name]
+        # from the second cycle on: the first stroke starts from rest, and a turning point at
+        # the record's start stands out by a little more or less than the threshold (the crawl's
+        # first right sweep: found in the image, not in 3D)
+        a, b = (e[e >= period] for e in (ev3[name], ev2[name]))
         assert len(a) == len(b) and len(a) >= 5, (name, a, b)
         np.testing.assert_allclose(b, a, atol=3 * dt, err_msg=name)
 
