@@ -196,50 +196,25 @@ def time_map(observed: PhaseCut, reference: PhaseCut, ref_cycle: int,
     return out
 
 
-ANCHOR_EVENTS = ("sweep_end", "under_shoulder", "entry", "exit", "sweep_start", "deepest")
-
-
-def steadiness(arm: str, event: str, *sides: Events) -> tuple[int, float]:
-    """How well ``arm``'s ``event`` times the cycles on every side: (the fewest cycles it cuts
-    on a side, the largest coefficient of variation of their durations; inf with fewer than
-    two cycles)."""
-    counts, cvs = [], []
-    for ev in sides:
-        c = cycles_at(ev[f"{arm}_{event}"], event, ev.period_s)
-        d = c.durations_s
-        counts.append(len(d))
-        cvs.append(float(np.std(d) / np.mean(d)) if len(d) >= 2 else np.inf)
-    return min(counts), max(cvs)
-
-
 def steadiest_event(arm: str, *sides: Events,
-                    candidates: tuple[str, ...] = ANCHOR_EVENTS) -> str:
+                    candidates: tuple[str, ...] = ("sweep_end", "under_shoulder", "entry",
+                                                   "exit", "sweep_start", "deepest")) -> str:
     """The arm event whose cycles are steadiest on every side (the smallest coefficient of
     variation of the intervals between successive events, the worse side counted): the
     anchor of the time map, so that a poorly seen or biased event cannot skew it."""
     best, best_cv = None, np.inf
     for event in candidates:
-        cv = steadiness(arm, event, *sides)[1]
-        if cv < best_cv:
-            best, best_cv = event, cv
+        cvs = []
+        for ev in sides:
+            c = cycles_at(ev[f"{arm}_{event}"], event, ev.period_s)
+            d = c.durations_s
+            cvs.append(np.std(d) / np.mean(d) if len(d) >= 2 else np.inf)
+        if max(cvs) < best_cv:
+            best, best_cv = event, max(cvs)
     if best is None:
         raise StrokelabError("no arm event repeats steadily enough to align the reference "
                              "with the swimmer; is the swimmer in view for two full cycles?")
     return best
-
-
-def timing_arm(*sides: Events, candidates: tuple[str, ...] = ANCHOR_EVENTS,
-               prefer: str = "l") -> str:
-    """The arm whose events time the cycles best: the most cycles cut by its steadiest event
-    on every side, then the steadier; ``prefer`` on a tie. Through a side camera the arm seen
-    longest is not always it: a rolling crawl's near hand pulls under the body, hidden for a
-    few frames each stroke, where the far hand is seen passing its shoulder."""
-    def score(arm: str):
-        n, cv = max((steadiness(arm, e, *sides) for e in candidates),
-                    key=lambda s: (s[0], -s[1]))
-        return n, -round(cv, 2), arm == prefer
-
-    return max("lr", key=score)
 
 
 def anchor_cut(events: Events, event: str, arm: str) -> PhaseCut:

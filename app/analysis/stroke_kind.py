@@ -2,9 +2,8 @@
 (front crawl, backstroke) analysed against a simultaneous one's reference (butterfly,
 breaststroke), or the reverse, is said to be, not reported as a list of faults.
 
-The feature is the arms' lag: how far into the cycle the right arm's events follow the left's
-(0 together, 0.5 half a cycle apart; pooled over several events), measured by the same event
-detector
+The feature is the arms' lag: how far into the cycle the right arm's end of the backward sweep
+follows the left's (0 together, 0.5 half a cycle apart), measured by the same event detector
 on the observed track and on the reference through the same camera. The thresholds are data
 (``style_check`` in ``sample_configs/analysis.yaml``). The comparison calls :func:`mismatch`
 with both lags: a warning only when they fall on different sides, so an edited style keeps its
@@ -21,29 +20,17 @@ from __future__ import annotations
 
 import numpy as np
 
-# the arm events whose left-right lags are pooled: each arm's stroke is seen in several of
-# them, so a hand the body hides for part of its stroke still gives its lag in the others
-LAG_EVENTS = ("sweep_end", "under_shoulder", "sweep_start", "deepest", "entry", "exit")
-
 
 def arm_lag(events, period_s: float) -> float | None:
-    """The median lag (0..0.5 of the cycle) from each left arm event to the next right one
-    of the same kind within one period, over the events of :data:`LAG_EVENTS`, in
-    :class:`app.analysis.events.Events`; None with fewer than two such pairs. (A right event
-    more than a period later is not this stroke's: a hand hidden for strokes would pair
-    with one far on and give any lag.)"""
-    if not np.isfinite(period_s) or period_s <= 0:
+    """The median lag (0..0.5 of the cycle) from each left end of the backward sweep to the
+    next right one, in :class:`app.analysis.events.Events`; None with fewer than two each."""
+    left, right = events["l_sweep_end"], events["r_sweep_end"]
+    if len(left) < 2 or len(right) < 2 or not np.isfinite(period_s) or period_s <= 0:
         return None
-    lags = []
-    for event in LAG_EVENTS:
-        left, right = events[f"l_{event}"], events[f"r_{event}"]
-        for x in left:
-            nxt = right[(right > x) & (right <= x + period_s)]
-            if nxt.size:
-                lags.append(((nxt.min() - x) / period_s) % 1.0)
-    if len(lags) < 2:
+    lags = np.array([((right[right > x] - x).min() / period_s) % 1.0 for x in left
+                     if (right > x).any()])
+    if lags.size == 0:
         return None
-    lags = np.array(lags)
     return float(np.median(np.minimum(lags, 1.0 - lags)))
 
 

@@ -5,10 +5,7 @@ the line of sight) the image shows it as it is; turned edge on it collapses (a f
 cannot see an elbow bend in the sagittal plane). From the placed reference in 3D, for every
 frame: the plane's normal n = u x v, the line of sight d from the camera to the angle's vertex,
 and the tilt arccos|n . d| (0 face on, 90 edge on); an angle whose median tilt exceeds
-``fault.max_plane_tilt_deg`` is marked unmeasurable, not judged. A body angle near straight
-(the head in line with the trunk) spans no plane of its own: the small sideways bend of the
-moment would decide its tilt, so it is taken in the plane it bends in, the body's sagittal
-plane (normal: the line across the shoulders and hips).
+``fault.max_plane_tilt_deg`` is marked unmeasurable, not judged.
 """
 
 from __future__ import annotations
@@ -17,9 +14,6 @@ import numpy as np
 
 from app.analysis.config import AnalysisConfig, AngleDef
 from app.analysis.signals import point
-
-# a body angle within asin(0.34) = 20 degrees of straight is judged in the sagittal plane
-STRAIGHT_SIN = 0.34
 
 
 def _direction3(points: np.ndarray, names: tuple[str, ...], d, heading: np.ndarray
@@ -47,13 +41,6 @@ def plane_tilt_deg(keypoints_m: np.ndarray, names: tuple[str, ...] | list[str], 
     n = np.cross(u, v)
     nn = np.linalg.norm(n, axis=1)
     su = np.linalg.norm(u, axis=1) * np.linalg.norm(v, axis=1)
-    if a.body:
-        across = (point(p, names, "l_shoulder") - point(p, names, "r_shoulder")
-                  + point(p, names, "l_hip") - point(p, names, "r_hip"))
-        straight = ~(nn > STRAIGHT_SIN * su)
-        n = np.where(straight[:, None], across, n)
-        nn = np.where(straight, np.linalg.norm(across, axis=1), nn)
-        su = np.where(straight, nn, su)
     sight = vertex - np.asarray(camera_position_m, dtype=float)
     sight /= np.linalg.norm(sight, axis=1, keepdims=True)
     with np.errstate(invalid="ignore", divide="ignore"):

@@ -96,33 +96,18 @@ def _heading_x(camera, track, lane: float) -> float:
     return 1.0 if np.polyfit(track.t[ok], x, 1)[0] >= 0 else -1.0
 
 
-def _side_view(pixels, names, camera, lane: float, heading_x: float,
-               placed_m: np.ndarray | None = None) -> np.ndarray:
-    """[T,K,2] the keypoints seen from the side of the lane in metres (x' along the swimming
-    direction, y' the height above the water), each back-projected onto the plane it moves
-    in (:func:`app.analysis.water.on_planes_m`): on the plane of the placed reference's same
-    keypoint, frame by frame, when ``placed_m`` [T,K,3] (track order) is given, else on its
-    own side's plane of the lane. The events are found on these, as on the reference's 3D
-    keypoints: through a camera above the water, perspective moves a hand under a rolled body
-    along the image by a tenth of a metre against its shoulder, which shifts its events by
-    frames. The shoulders (and the hips) are one point along the lane, the one the camera
-    sees more often (a roll does not move them along it; the far one, hidden behind the body
-    or found on the near one, would put its arm's events off by frames), the other where that
-    one is not seen."""
-    from app.analysis.water import on_planes_m, reference_planes_y_m, side_planes_y_m
+def _heights(pixels, names, camera, lane: float, heading_x: float, px_per_m: float,
+             placed_m: np.ndarray | None = None):
+    """[T,K] the keypoints' heights above the water (:func:`app.analysis.water.height_m`), in
+    the pixels' scale (the detector's thresholds are shares of the trunk as it is seen): each
+    on the plane of the placed reference's same keypoint, frame by frame, when ``placed_m``
+    [T,K,3] (track order) is given, else on its own side's plane of the lane."""
+    from app.analysis.water import height_m, reference_planes_y_m, side_planes_y_m
 
-    names = tuple(names)
     planes = side_planes_y_m(names, lane, heading_x)
     if placed_m is not None:
         planes = reference_planes_y_m(placed_m, planes)
-    pool = on_planes_m(pixels, camera, planes)
-    for joint in ("shoulder", "hip"):
-        i, j = names.index(f"l_{joint}"), names.index(f"r_{joint}")
-        near, far = (i, j) if np.isfinite(pool[:, i, 0]).sum() >= np.isfinite(
-            pool[:, j, 0]).sum() else (j, i)
-        x = np.where(np.isfinite(pool[:, near, 0]), pool[:, near, 0], pool[:, far, 0])
-        pool[:, i, 0] = pool[:, j, 0] = x
-    return pool[..., [0, 2]] * np.array([heading_x, 1.0])
+    return height_m(pixels, camera, planes) * px_per_m
 
 
 def _px_per_m(pts, names, ref) -> float:
@@ -155,25 +140,36 @@ def _observed(track, camera, ref, ref_hip_z_m: float, period: float,
     if camera is not None:
         lane = lane_y_m(camera, track, ref_hip_z_m) if lane is None else lane
         heading = _heading_x(camera, track, lane)
-        pts = _side_view(raw, names, camera, lane, heading, placed_m)
-        height = pts[..., 1]
+        height = _heights(raw, names, camera, lane, heading, _px_per_m(pts, names, ref),
+                          placed_m)
     ev = detect_events(track.t, pts, names, period, height=height)
     return Observed(track, raw, period, ev, height, lane, heading)
 
 
 def _reference_events(ref, camera, obs: Observed):
-    """The reference's events by the same detector, on its keypoints seen from the side of
-    the lane with their heights above the water: what the observed swimmer's are found on
-    through a calibrated camera (:func:`_side_view`); without a camera too (the observed
-    ones are then in the image plane, without entry and exit)."""
-    from app.analysis.angles import sagittal_frame
+    """The reference's events as the same camera sees them, by the same detector: kept in
+    the middle of its view at the swimmer's lane and heading (a rough placement: enough for
+    events, which are body-relative or against the water line); without a camera, seen from
+    the side with its own heights."""
+    from app.analysis.angles import sagittal_frame, swimmer_frame
     from app.analysis.cycles import stroke_period
     from app.analysis.events import detect_events
+    from app.analysis.signals import point
 
     names = tuple(ref.keypoint_names)
-    pts = sagittal_frame(ref.keypoints, names)
-    return detect_events(ref.t, pts, names, stroke_period(ref.t, pts, names),
-                         height=ref.keypoints[..., 2])
+    if camera is None:
+        pts = sagittal_frame(ref.keypoints, names)
+        return detect_events(ref.t, pts, names, stroke_period(ref.t, pts, names),
+                             height=ref.keypoints[..., 2])
+    kp = ref.keypoints.copy()
+    hips = point(kp, names, ["l_hip", "r_hip"])
+    turn = obs.heading_x  # turned about its hips to swim the way the swimmer does
+    kp[..., 0] = camera.position_m[0] + turn * (kp[..., 0] - hips[:, None, 0])
+    kp[..., 1] = obs.lane_y_m + turn * (kp[..., 1] - hips[:, None, 1])
+    px = camera.project(kp.reshape(-1, 3)).reshape(len(kp), -1, 2)
+    pts = swimmer_frame(px, names)
+    h = kp[..., 2] * _px_per_m(pts, names, ref)  # its own heights: known, not estimated
+    return detect_events(ref.t, pts, names, stroke_period(ref.t, pts, names), height=h)
 
 
 @dataclass
@@ -202,18 +198,15 @@ def _align(obs: Observed, ref, camera, style, track) -> Alignment:
         reference_cycle,
         steadiest_event,
         time_map,
-        timing_arm,
     )
 
     ref_events = _reference_events(ref, camera, obs)
-    # the time map follows the arm whose events time the cycles best (phases.timing_arm);
-    # on a tie the one the camera sees best (a side camera sees the far arm through the body
-    # for much of its pull), the left on a tie of those
+    # the time map follows the arm the camera sees best (a side camera sees the far arm
+    # through the body for much of its pull); the left on a tie
     seen = {a: float(np.isfinite(obs.raw_px[:, [track.names.index(f"{a}_{k}")
                                                 for k in ("wrist", "elbow")]]).all(axis=2)
                      .mean()) for a in "lr"}
-    prefer = max("lr", key=lambda a: (round(seen[a], 1), a == "l"))
-    timing = timing_arm(obs.events, ref_events, prefer=prefer)
+    timing = max("lr", key=lambda a: (round(seen[a], 1), a == "l"))
     plan = plan_phases(style.analysis_phases, obs.events, ref_events, arm=timing)
     if not style.alternate:  # the arms move together: the one seen best times both
         cut = cut_phases(obs.events, plan, timing)

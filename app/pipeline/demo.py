@@ -1,8 +1,9 @@
 """The demo (``strokelab demo``): the whole pipeline on synthetic footage of a swimmer with a
 known technique fault, with its accuracy measured.
 
-1. simulate ``distance_m`` of front crawl by a swimmer whose elbows bend 40 degrees more in the
-   pull and push (the shipped style edited: ``front_crawl_elbow_fault.yaml``);
+1. simulate ``distance_m`` of front crawl by a swimmer who swims with the head lifted 25 degrees
+   (the shipped style edited: ``front_crawl_head_lifted.yaml``; a fault the deck camera sees: the
+   shipped crawl rolls 45 degrees and pulls under its body, out of that camera's sight);
 2. render it from the sample deck camera with coloured markers, the swim slid along its lane
    so that its middle passes the camera (``strokelab render``);
 3. build the marker pose model (``strokelab model marker-pose``);
@@ -34,8 +35,8 @@ SUMMARY_KEYS = ("trajectory", "video", "truth", "camera", "model", "track", "fra
                 "faults", "fault_found", "report_html", "total_s")
 STAGES = ("swim", "render", "model", "track", "check", "events", "placement", "compare",
           "reference video", "side by side", "overlay", "report")
-FAULT = ("l_elbow_flexion", 40.0, ("pull", "push"))  # the demo swimmer's: joint, deg, key-poses
-FAULT_ANGLES = ("l_elbow", "r_elbow")  # where the comparison must find it
+FAULT = ("neck_flexion", -25.0, None)  # the demo swimmer's: joint, deg, key-poses (None: all)
+FAULT_ANGLE, FAULT_WORDS = "head", "lifted"  # where the comparison must find it, in its words
 
 
 def track_errors(track, truth) -> dict:
@@ -71,7 +72,7 @@ def run_demo(out_dir: Path, distance_m: float = 15.0, size: tuple[int, int] = (1
     video_camera(camera_file, size=size)  # a bad --size fails here, before the swim
     SwimConfig(style="front_crawl", distance_m=distance_m)  # and a bad distance
     with output_folder(out_dir, "demo") as written:
-        style = out_dir / "front_crawl_elbow_fault.yaml"
+        style = out_dir / "front_crawl_head_lifted.yaml"
         traj = out_dir / "front_crawl.npz"
         video = out_dir / "front_crawl_deck.mp4"
         tracks = out_dir / "front_crawl_deck.tracks.json"
@@ -104,29 +105,15 @@ def run_demo(out_dir: Path, distance_m: float = 15.0, size: tuple[int, int] = (1
             "median_error_px": _round(err["median_px"], 3),
             "p95_error_px": _round(err["p95_px"], 3),
             "faults": [f.text for f in rep.faults],
-            "fault_found": bool(top and top.joint in FAULT_ANGLES and _more_bent(top)),
+            "fault_found": bool(top and top.joint == FAULT_ANGLE and FAULT_WORDS in top.text),
             "report_html": str(comparison / rep.outputs["report_html"]),
             "total_s": round(time.perf_counter() - start, 1)}
 
 
-def _more_bent(fault) -> bool:
-    """Whether ``fault`` says its angle is above the reference's (for an elbow: more bent), read
-    as the comparison reads it (app.analysis.compare.coach_text): an angle compared by magnitude
-    (analysis.yaml: the elbows, bent either way) is above where its size is, when both have
-    the same sign; else where the difference is positive. (As seen from the side a high-elbow
-    pull, the humerus turned inward, bends the elbow negative: the demo's fault, 40 degrees more
-    bent, is then a negative difference.)"""
-    from app.analysis.config import AnalysisConfig
-
-    a = AnalysisConfig.load().angles[fault.joint]
-    if a.by_magnitude and np.sign(fault.observed_deg) == np.sign(fault.reference_deg):
-        return abs(fault.observed_deg) > abs(fault.reference_deg)
-    return fault.diff_deg > 0
-
-
-def _edited_style(out: Path, joint: str, delta_deg: float, key_poses: tuple[str, ...]) -> None:
+def _edited_style(out: Path, joint: str, delta_deg: float,
+                  key_poses: tuple[str, ...] | None) -> None:
     """The shipped front crawl with ``joint``'s target changed by ``delta_deg`` in the
-    key-poses of ``key_poses`` (the right arm mirrors the left's)."""
+    key-poses of ``key_poses`` (None: all; the right arm mirrors the left's)."""
     import yaml
 
     from common.files import atomic_write_text
@@ -135,10 +122,11 @@ def _edited_style(out: Path, joint: str, delta_deg: float, key_poses: tuple[str,
     src = style_path("front_crawl")
     data = yaml.safe_load(src.read_text(encoding="utf-8"))
     for pose in data["key_poses"]:
-        if pose["phase"] in key_poses:
+        if key_poses is None or pose["phase"] in key_poses:
             pose["targets"][joint] = pose["targets"].get(joint, 0.0) + delta_deg
-    header = (f"# The demo's swimmer: {src.name} with {joint} {delta_deg:+g} deg in the "
-              f"{' and '.join(key_poses)} key-poses (written by strokelab demo).\n")
+    where = "every" if key_poses is None else f"the {' and '.join(key_poses)}"
+    header = (f"# The demo's swimmer: {src.name} with {joint} {delta_deg:+g} deg in {where} "
+              "key-pose(s) (written by strokelab demo).\n")
     atomic_write_text(out, header + yaml.safe_dump(data, sort_keys=False))
 
 

@@ -1,5 +1,5 @@
-"""``strokelab demo`` end to end: a simulated swimmer with a known fault (elbows bent 40 degrees
-more in the pull and push) rendered from the deck camera with markers, tracked with the marker
+"""``strokelab demo`` end to end: a simulated swimmer with a known fault (the head lifted 25
+degrees, which the deck camera sees) rendered from the deck camera with markers, tracked with the marker
 pose model, recovers the visible ground-truth keypoints within 2 px median and 5 px at the 95th
 percentile, and the comparison with the reference puts the known fault first."""
 
@@ -21,7 +21,7 @@ def test_demo_tracks_the_markers_within_the_bar(tmp_path):
     assert tuple(k for k in SUMMARY_KEYS if k in s) == SUMMARY_KEYS
     for key in ("trajectory", "video", "truth", "camera", "model", "track"):
         assert (tmp_path / "demo").joinpath(s[key].split("/")[-1]).exists(), key
-    assert s["fault_found"] and s["faults"][0].startswith(("Right elbow", "Left elbow")), s
+    assert s["fault_found"] and s["faults"][0].startswith("Head") and "lifted" in s["faults"][0], s
     assert (tmp_path / "demo" / "comparison" / "report.html").is_file()
     assert s["visible_keypoints"] > 500
     assert s["tracked_keypoints"] > 0.9 * s["visible_keypoints"]
@@ -41,19 +41,3 @@ def test_track_errors_counts_only_visible_tracked_points():
     e = track_errors(track, truth)
     assert (e["n"], e["tracked"]) == (12, 11)
     assert e["median_px"] == pytest.approx(5.0) and e["p95_px"] == pytest.approx(5.0)
-
-
-def test_the_known_fault_is_read_as_the_comparison_reads_it():
-    """An elbow is compared by its bend's size (analysis.yaml by_magnitude): a high-elbow pull
-    seen from the side bends it negative, so 'more bent' may be a negative difference (the
-    25 m crawl's demo: observed -84.6, reference -27.5, difference -46.8)."""
-    from app.pipeline.demo import _more_bent
-    from app.report.report import Fault
-
-    def fault(observed, reference, diff):
-        return Fault(1, "r_elbow", "push", observed, reference, diff, 20.0, 2, 4, "", 0, 0.0)
-
-    assert _more_bent(fault(-84.56, -27.45, -46.79))  # more bent, the other way
-    assert _more_bent(fault(84.56, 27.45, 46.79))
-    assert not _more_bent(fault(-5.0, -27.45, 21.0))  # straighter
-    assert _more_bent(fault(20.0, -10.0, 30.0))  # across straight: by the difference

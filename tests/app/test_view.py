@@ -44,33 +44,3 @@ def test_a_side_camera_sees_the_near_side_and_not_all_of_the_far(swim):
     near = hidden[:, names.index("r_hip")].mean()  # the camera is on the swimmer's right
     far = hidden[:, names.index("l_shoulder")].mean()
     assert near < 0.1 < far
-
-
-def _body(roll_deg: float, head_lift_deg: float) -> tuple[np.ndarray, list[str]]:
-    """[1,K,3] a prone body along +x at the surface, rolled ``roll_deg`` about its long axis
-    (left side up), the head lifted ``head_lift_deg`` in its sagittal plane."""
-    names = ["l_hip", "r_hip", "l_shoulder", "r_shoulder", "neck", "head"]
-    r = np.radians(roll_deg)
-    left = np.array([0.0, np.cos(r), np.sin(r)])  # the body's left, rolled
-    back = np.cross(np.array([1.0, 0.0, 0.0]), left)  # its back (up when not rolled)
-    lift = np.radians(head_lift_deg)
-    pts = {"l_hip": 0.1 * left, "r_hip": -0.1 * left, "l_shoulder": [0.5, 0, 0] + 0.2 * left,
-           "r_shoulder": [0.5, 0, 0] - 0.2 * left, "neck": np.array([0.55, 0.0, 0.0])}
-    pts["head"] = pts["neck"] + 0.2 * (np.cos(lift) * np.array([1.0, 0, 0]) + np.sin(lift) * back)
-    return np.array([[pts[n] for n in names]], dtype=float), names
-
-
-@pytest.mark.parametrize("roll_deg", [0.0, 40.0])
-def test_a_head_in_line_is_judged_in_the_sagittal_plane(roll_deg):
-    """The head in line with the trunk spans no plane of its own: its tilt is the sagittal
-    plane's (the camera 5 m to the side: the roll's own angle), not that of the sideways
-    wobble of the moment; lifted 30 degrees it spans the same plane itself."""
-    from app.analysis.view import plane_tilt_deg
-
-    a = AnalysisConfig.load().angles["head"]
-    cam = np.array([0.55, -5.0, 0.0])  # level with the neck, square to the lane
-    for lift in (0.0, 30.0):
-        kp, names = _body(roll_deg, lift)
-        kp[0, names.index("head"), 1] += 0.004  # a sideways wobble of 1 degree
-        tilt = plane_tilt_deg(kp, names, a, cam)[0]
-        assert tilt == pytest.approx(roll_deg, abs=3.0), (lift, tilt)

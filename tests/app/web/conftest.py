@@ -22,16 +22,17 @@ CLIP_SECONDS = 6.0
 CLIP_SIZE = (640, 360)
 
 
-def make_clip(folder: Path, seconds: float = CLIP_SECONDS, elbow_deg: float = 40.0):
-    """(video, its camera file): front crawl with the elbows bent ``elbow_deg`` more than the
-    reference's in the pull and push, simulated ``seconds``, rendered with the render's
-    coloured markers through the sample deck camera at 640x360 (as the demo makes its clip)."""
+def make_clip(folder: Path, seconds: float = CLIP_SECONDS, neck_deg: float = -25.0):
+    """(video, its camera file): the shipped front crawl with the head lifted (neck flexion
+    ``neck_deg`` from the reference's in every key-pose: a fault the deck camera sees),
+    simulated ``seconds``, rendered with the render's coloured markers through the sample deck
+    camera at 640x360 (as the demo makes its clip)."""
     from app.pipeline.render import run_render
     from sim import SwimConfig, simulate
     from tests.app.test_analyze import edited_style
 
     folder.mkdir(parents=True, exist_ok=True)
-    style = edited_style(folder, "front_crawl", "l_elbow_flexion", elbow_deg, {"pull", "push"})
+    style = edited_style(folder, "front_crawl", "neck_flexion", neck_deg)
     swim = simulate(SwimConfig(style=str(style), seconds=seconds))
     swim.save(folder / "swim.npz")
     video = folder / "clip.mp4"

@@ -73,7 +73,7 @@ def test_a_coach_uploads_a_clip_and_reads_the_results(browser, srv, clip):
     assert httpx.get(f"{srv.url}/api/analyses/{id_}").json()["status"] == "done"
     rows = page.locator("#faults tbody tr")
     assert rows.count() >= 1
-    assert "elbow" in page.locator("#faults").inner_text().lower()  # the clip's known fault
+    assert "head" in page.locator("#faults").inner_text().lower()  # the clip's known fault
     # the side-by-side video plays
     page.click("#play")
     page.wait_for_function("!document.getElementById('sbs').paused && "

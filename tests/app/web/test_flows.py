@@ -58,7 +58,7 @@ def test_an_analysis_runs_to_the_end_with_its_progress_as_events(done):
     faults = a["summary"]["faults"]
     # the clip's known fault is found (how it ranks is the comparison's own test's business:
     # tests/app/test_analyze.py)
-    assert any("elbow" in f["joint"] for f in faults), faults
+    assert any(f["joint"] == "head" for f in faults), faults
     assert set(a["files"]) >= {"report.html", "report.json", "errors.csv", "side_by_side.mp4",
                                "reference.mp4", "overlay.mp4", "video"}
     rep = c.get(f"/api/analyses/{a['id']}/files/report.json").json()
