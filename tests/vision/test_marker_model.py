@@ -310,3 +310,27 @@ def test_the_water_colour_is_the_render_configs(tmp_path, monkeypatch):
     render.write_text(text.replace("  water: [40, 120, 160]", "  water: [30, 110, 170]"))
     monkeypatch.setenv("STROKELAB_CONFIGS", str(configs))
     assert default_water_rgb() == (30.0, 110.0, 170.0)
+
+
+def test_markers_seen_from_above_the_surface_are_found_on_their_reflected_fog_lines(tmp_path,
+                                                                                    frame):
+    """An underwater marker seen from above carries the surface's reflection of the sky,
+    ``(1 - r)(a c + (1 - a) w) + r sky`` (vision/render/optics.py): on a line through
+    ``(1 - r) w + r sky``, not through ``w``. With a reflectance of 0.2 (the sample's 0.08 moves
+    colours 16 RGB units, inside the match; 0.2 moves them 40) the model given that line finds
+    every marker within 1.5 px; the model that knows only the water's line finds none."""
+    img, centres, _, box = frame
+    r, sky = 0.2, np.array([200.0, 215.0, 230.0])
+    w = np.array(default_water_rgb())
+    seen = np.clip(np.rint((1 - r) * fog(img, 0.8) + r * sky[::-1]), 0, 255).astype(np.uint8)
+    card = tmp_path / "card.yaml"
+    card.write_text("layout: skeleton18\n")
+    found = {}
+    for name, surface in (("reflected", (1 - r) * w + r * sky), ("water only", w)):
+        path = tmp_path / f"{name.replace(' ', '_')}.onnx"
+        onnx.save(marker_pose_model(load_palette(), surface_rgb=tuple(surface)), str(path))
+        (person,) = load_model(path, card)(seen, box)
+        found[name] = (person.scores > 0.5, errors(person, centres))
+    ok, err = found["reflected"]
+    assert ok.all() and err.max() < 1.5, err
+    assert not found["water only"][0].any()

@@ -46,10 +46,12 @@ pixel (s*i, s*j) as the heatmap adapter decodes it (DARK, score = peak value). T
    (``M`` ~0.03 for a 2 px marker, ~0.5 for a large one), 0 where the colour has no core.
 
 Stride 4 (the default) places markers as well as 2 or 1 once the narrowest Gaussian is 4 input
-px, which also averages H.264's chroma noise (measured in docs/vision.md). Limits: colours
-blended toward anything but the water (an above-water camera's surface reflection: 8 % sky
-moves the palette up to 16 RGB units off its lines, inside ``match_rgb`` but with less margin
-for compression noise); a marker partly hidden is placed at the centroid of its visible part.
+px, which also averages H.264's chroma noise (measured in docs/vision.md). Seen from above
+the surface, an underwater marker also carries the sky's reflection: its fog line runs through
+the water with that reflection over it (``surface_rgb``), and each marker is matched against
+both lines. Limits: colours blended toward anything but the water; a marker partly hidden is
+placed at the centroid of its visible part; a hidden marker's channel may peak on a palette
+neighbour blended toward its colour (docs/vision.md).
 """
 
 from __future__ import annotations
