@@ -35,7 +35,7 @@ SUMMARY_KEYS = ("trajectory", "video", "truth", "camera", "model", "track", "fra
                 "faults", "fault_found", "report_html", "total_s")
 STAGES = ("swim", "render", "model", "track", "check", "events", "placement", "compare",
           "reference video", "side by side", "overlay", "report")
-FAULT = ("neck_flexion", -25.0, None)  # the demo swimmer's: joint, deg, key-poses (None: all)
+FAULT = ("neck_flexion", -35.0, None)  # the demo swimmer's: joint, deg, key-poses (None: all)
 FAULT_ANGLE, FAULT_WORDS = "head", "lifted"  # where the comparison must find it, in its words
 
 

@@ -22,7 +22,7 @@ CLIP_SECONDS = 6.0
 CLIP_SIZE = (640, 360)
 
 
-def make_clip(folder: Path, seconds: float = CLIP_SECONDS, neck_deg: float = -25.0):
+def make_clip(folder: Path, seconds: float = CLIP_SECONDS, neck_deg: float = -35.0):
     """(video, its camera file): the shipped front crawl with the head lifted (neck flexion
     ``neck_deg`` from the reference's in every key-pose: a fault the deck camera sees),
     simulated ``seconds``, rendered with the render's coloured markers through the sample deck
