@@ -1,7 +1,7 @@
 """The demo (``strokelab demo``): the whole pipeline on synthetic footage of a swimmer with a
 known technique fault, with its accuracy measured.
 
-1. simulate ``distance_m`` of front crawl by a swimmer who swims with the head lifted 25 degrees
+1. simulate ``distance_m`` of front crawl by a swimmer who swims with the head lifted 35 degrees
    (the shipped style edited: ``front_crawl_head_lifted.yaml``; a fault the deck camera sees: the
    shipped crawl rolls 45 degrees and pulls under its body, out of that camera's sight);
 2. render it from the sample deck camera with coloured markers, the swim slid along its lane
