@@ -23,6 +23,12 @@ def wrap180(deg: np.ndarray | float) -> np.ndarray:
     return (np.asarray(deg, dtype=float) + 180.0) % 360.0 - 180.0
 
 
+def in_range_deg(deg: np.ndarray | float, low_deg: float) -> np.ndarray:
+    """Angles (degrees) brought into [``low_deg``, ``low_deg`` + 360): where an angle of
+    analysis.yaml (``range_deg``) is reported; NaN stays NaN."""
+    return (np.asarray(deg, dtype=float) - low_deg) % 360.0 + low_deg
+
+
 def swimming_sign(forward: np.ndarray) -> float:
     """+1 if the swimmer heads toward +x, -1 toward -x: the sign of the median of ``forward``
     [T] (head x minus hip-centre x), over the frames where it is known."""

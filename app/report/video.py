@@ -36,6 +36,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from app.analysis.angles import in_range_deg
 from app.report import draw
 from app.report.frames import FrameTable
 from common.errors import StrokelabError
@@ -251,9 +252,14 @@ class _Band:
     phases, then per key angle its name and error (coloured by the tolerance) over
     ``observed vs ref reference``."""
 
-    def __init__(self, W: int, H: int, angles: Sequence[str], tol: dict[str, float]):
+    def __init__(self, W: int, H: int, angles: Sequence[str], tol: dict[str, float],
+                 low_deg: dict[str, float] | None = None):
         self.W, self.H = W, H
         self.angles, self.tol = list(angles), tol
+        # where each angle is reported, [low, low + 360) (analysis.yaml range_deg): the
+        # series are unwrapped in time, so an arm that turns through the image's full circle
+        # (a rolling crawl's elbow seen from the deck) runs on past it
+        self.low = low_deg or {}
         self.scale = H / 120.0  # 1.0 at a 120 px band (1920-wide output)
         self.thick = max(1, round(2 * self.scale))
         self.pad = max(6, round(16 * self.scale))
@@ -289,6 +295,8 @@ class _Band:
                 color = tuple(int(v) for v in draw.CLASS_COLORS[cls])
                 draw.put_text(img, f"{round(err):+d}°", (end + round(14 * s), self.rows[0]),
                               0.85 * s, color, th + 1)
+            if name in self.low:
+                obs, ref = (float(in_range_deg(v, self.low[name])) for v in (obs, ref))
             o = f"{round(obs)}°" if np.isfinite(obs) else "--"  # round(): no "-0"
             r = f"{round(ref)}°" if np.isfinite(ref) else "--"
             draw.put_text(img, f"{o} vs ref {r}", (x, self.rows[1] + round(10 * s)), 0.85 * s,
@@ -361,7 +369,7 @@ def side_by_side_video(observed: Path, reference: Path, frames: FrameTable, out:
     tol = _tolerances(frames, tolerance_deg, config)
     (pw, ph), bh = side_by_side_layout(obs_info.size, max_width)
     W, H = 2 * pw, ph + bh
-    band = _Band(W, bh, angles, tol)
+    band = _Band(W, bh, angles, tol, {n: a.range_deg[0] for n, a in config.angles.items()})
     cap_scale = max(0.5, ph / 540.0)
     canvas = np.empty((H, W, 3), np.uint8)
     T = len(frames)

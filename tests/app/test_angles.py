@@ -121,3 +121,14 @@ def test_an_angle_naming_an_unknown_keypoint_is_a_config_error(edited_config):
     with pytest.raises(ConfigError, match=rf"analysis.yaml:{line}: angles.l_elbow.to: unknown "
                                           r"keypoint 'l_wirst'"):
         AnalysisConfig.load(path)
+
+
+def test_an_unwrapped_angle_is_reported_in_its_range():
+    """A time series unwrapped through full turns (a rolling crawl's elbow seen from the deck
+    ran to -547) is reported in [low, low + 360), as the side-by-side's band shows it."""
+    from app.analysis.angles import in_range_deg
+
+    np.testing.assert_allclose(in_range_deg([-396.0, -547.0, 180.0, -180.0], -180.0),
+                               [-36.0, 173.0, -180.0, -180.0])
+    np.testing.assert_allclose(in_range_deg(450.0, -90.0), 90.0)
+    assert np.isnan(in_range_deg(np.nan, -180.0))
