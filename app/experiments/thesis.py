@@ -3,9 +3,10 @@ against voxel resolution (figures 5.1, 5.2), time to the goal against the cycle 
 butterfly, front crawl and backstroke at 25 and 50 m (5.3-5.5), and the breathing patterns over
 100 m (5.6). Each in three settings (:data:`SETTINGS`): today's drag law, the thesis' drag law
 (``--fluid thesis``), both with the thesis' lungs and the styles tuned at them
-(sample_configs/styles/thesis_float/), and the thesis' own swimmer: its drag law, joint set (Table 3.1) and lungs
-(610/710 kg/m^3) with the thesis' versions of the styles (sample_configs/styles/thesis/), which
-Table 3.1 admits (today's styles reach beyond its shoulder). Each is one sweep
+(sample_configs/styles/thesis_float/), and the thesis' own swimmer: its drag law, joint set
+(Table 3.1) and lungs (610/710 kg/m^3) with the thesis' versions of the styles
+(sample_configs/styles/thesis/), which Table 3.1 admits (today's styles reach beyond its
+shoulder). Each is one sweep
 (:mod:`app.experiments.sweep`) in its own folder under ``out``, so an interrupted set resumes;
 then ``docs/experiments.md``'s tables are written from their rows.
 """

@@ -1,7 +1,7 @@
 """``strokelab demo`` end to end: a simulated swimmer with a known fault (the head lifted 35
-degrees, which the deck camera sees) rendered from the deck camera with markers, tracked with the marker
-pose model, recovers the visible ground-truth keypoints within 2 px median and 5 px at the 95th
-percentile, and the comparison with the reference puts the known fault first."""
+degrees, which the deck camera sees) rendered from the deck camera with markers, tracked with
+the marker pose model, recovers the visible ground-truth keypoints within 2 px median and 5 px
+at the 95th percentile, and the comparison with the reference puts the known fault first."""
 
 from __future__ import annotations
 

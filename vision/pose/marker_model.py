@@ -88,9 +88,10 @@ def default_water_rgb() -> tuple[float, float, float]:
 
 
 def default_surface_rgb() -> tuple[float, float, float]:
-    """What an underwater marker seen from above the surface fades toward: the water colour with
-    ``water.surface_reflectance`` of ``colors.sky`` reflected over it (``sample_configs/render.yaml``,
-    as :mod:`vision.render.optics` shades it): ``(1 - r) w + r sky``."""
+    """What an underwater marker seen from above the surface fades toward: the water colour
+    with ``water.surface_reflectance`` of ``colors.sky`` reflected over it
+    (``sample_configs/render.yaml``, as :mod:`vision.render.optics` shades it):
+    ``(1 - r) w + r sky``."""
     from vision.render.config import load_render_config
 
     cfg = load_render_config()
