@@ -9,7 +9,7 @@ import typer
 
 from app.cli.options import JsonOpt, parse_size
 from app.cli.output import emit, fmt, with_progress
-from app.pipeline.demo import SUMMARY_KEYS, run_demo
+from app.pipeline.demo import SUMMARY_KEYS, fault_text, run_demo
 
 _FILES = (("trajectory", "trajectory"), ("video", "video"), ("truth", "ground truth"),
           ("camera", "camera"), ("model", "marker pose model"), ("track", "2D track"))
@@ -37,8 +37,8 @@ def _demo_lines(s) -> str:
                  f"keypoints over {s['frames']} frames: median error "
                  f"{fmt(s['median_error_px'], '.2f')} px, 95th percentile "
                  f"{fmt(s['p95_error_px'], '.2f')} px")
-    lines.append("the swimmer against the reference (its elbows bend 40 deg more in the pull "
-                 "and push), faults largest first:")
+    lines.append(f"the swimmer against the reference (its {fault_text()}), faults largest "
+                 "first:")
     lines += [f"  {i}. {text}" for i, text in enumerate(s["faults"], start=1)] or ["  none"]
     lines.append(f"the known fault {'comes first' if s['fault_found'] else 'was NOT found first'}"
                  f"; report: {s['report_html']} ({s['total_s']:.0f} s in all)")

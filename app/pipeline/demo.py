@@ -39,6 +39,13 @@ FAULT = ("neck_flexion", -35.0, None)  # the demo swimmer's: joint, deg, key-pos
 FAULT_ANGLE, FAULT_WORDS = "head", "lifted"  # where the comparison must find it, in its words
 
 
+def fault_text() -> str:
+    """The demo swimmer's fault in words: the edited joint, by how much, in which key-poses."""
+    joint, delta_deg, key_poses = FAULT
+    where = "every key-pose" if key_poses is None else f"the {' and '.join(key_poses)} key-poses"
+    return f"{joint} {delta_deg:+g} deg in {where}"
+
+
 def track_errors(track, truth) -> dict:
     """Pixel errors of ``track`` against ``truth`` (Track2Ds of the same video, frame for frame)
     over the keypoints the truth calls visible (score 1) and the track has: ``n`` visible,
@@ -124,9 +131,9 @@ def _edited_style(out: Path, joint: str, delta_deg: float,
     for pose in data["key_poses"]:
         if key_poses is None or pose["phase"] in key_poses:
             pose["targets"][joint] = pose["targets"].get(joint, 0.0) + delta_deg
-    where = "every" if key_poses is None else f"the {' and '.join(key_poses)}"
+    where = "every key-pose" if key_poses is None else f"the {' and '.join(key_poses)} key-poses"
     header = (f"# The demo's swimmer: {src.name} with {joint} {delta_deg:+g} deg in {where} "
-              "key-pose(s) (written by strokelab demo).\n")
+              "(written by strokelab demo).\n")
     atomic_write_text(out, header + yaml.safe_dump(data, sort_keys=False))
 
 

@@ -41,3 +41,19 @@ def test_track_errors_counts_only_visible_tracked_points():
     e = track_errors(track, truth)
     assert (e["n"], e["tracked"]) == (12, 11)
     assert e["median_px"] == pytest.approx(5.0) and e["p95_px"] == pytest.approx(5.0)
+
+
+def test_the_summary_names_the_fault_the_demo_injects():
+    """The human summary says which fault the swimmer has, from the demo's own FAULT (it once
+    named an elbow fault after the demo had moved to the head)."""
+    from app.cli.demo import _demo_lines
+    from app.pipeline.demo import FAULT
+
+    s = {k: "x" for k in SUMMARY_KEYS} | {
+        "tracked_keypoints": 9, "visible_keypoints": 10, "frames": 3, "median_error_px": 0.4,
+        "p95_error_px": 3.2, "faults": ["Head 23° lifted ..."], "fault_found": True,
+        "total_s": 48.0}
+    joint, delta, poses = FAULT
+    text = _demo_lines(s)
+    assert f"its {joint} {delta:+g} deg in " in text and "elbow" not in text
+    assert "every key-pose" in text if poses is None else all(p in text for p in poses)
