@@ -342,7 +342,7 @@ def identify_turn_rates(make_world: Callable[[], World], style: Style,
                     early.append((unwrapped - h0) / (world.data.time - t0))
                 cycle, t0, h0 = c.cycle_index, world.data.time, unwrapped
             if step >= n_settle:
-                t[n], h[n] = world.data.time, pelvis_heading(world)
+                t[n], h[n] = world.data.time, raw
                 n += 1
             world.step()
         # rolled over: the rate measured until then, if long enough (an open-loop swim that

@@ -18,15 +18,15 @@ from app.analysis.signals import point
 from common.errors import StrokelabError
 
 
-def wrap180(deg: np.ndarray | float) -> np.ndarray:
-    """Angles (degrees) brought into [-180, 180)."""
-    return (np.asarray(deg, dtype=float) + 180.0) % 360.0 - 180.0
-
-
 def in_range_deg(deg: np.ndarray | float, low_deg: float) -> np.ndarray:
     """Angles (degrees) brought into [``low_deg``, ``low_deg`` + 360): where an angle of
     analysis.yaml (``range_deg``) is reported; NaN stays NaN."""
     return (np.asarray(deg, dtype=float) - low_deg) % 360.0 + low_deg
+
+
+def wrap180(deg: np.ndarray | float) -> np.ndarray:
+    """Angles (degrees) brought into [-180, 180)."""
+    return in_range_deg(deg, -180.0)
 
 
 def swimming_sign(forward: np.ndarray) -> float:

@@ -39,9 +39,10 @@ FAULT = ("neck_flexion", -35.0, None)  # the demo swimmer's: joint, deg, key-pos
 FAULT_ANGLE, FAULT_WORDS = "head", "lifted"  # where the comparison must find it, in its words
 
 
-def fault_text() -> str:
-    """The demo swimmer's fault in words: the edited joint, by how much, in which key-poses."""
-    joint, delta_deg, key_poses = FAULT
+def fault_text(fault: tuple[str, float, tuple[str, ...] | None] = FAULT) -> str:
+    """A fault (joint, degrees added, key-poses or None for all; the demo's by default) in
+    words: the edited joint, by how much, in which key-poses."""
+    joint, delta_deg, key_poses = fault
     where = "every key-pose" if key_poses is None else f"the {' and '.join(key_poses)} key-poses"
     return f"{joint} {delta_deg:+g} deg in {where}"
 
@@ -131,9 +132,8 @@ def _edited_style(out: Path, joint: str, delta_deg: float,
     for pose in data["key_poses"]:
         if key_poses is None or pose["phase"] in key_poses:
             pose["targets"][joint] = pose["targets"].get(joint, 0.0) + delta_deg
-    where = "every key-pose" if key_poses is None else f"the {' and '.join(key_poses)} key-poses"
-    header = (f"# The demo's swimmer: {src.name} with {joint} {delta_deg:+g} deg in {where} "
-              "(written by strokelab demo).\n")
+    header = (f"# The demo's swimmer: {src.name} with "
+              f"{fault_text((joint, delta_deg, key_poses))} (written by strokelab demo).\n")
     atomic_write_text(out, header + yaml.safe_dump(data, sort_keys=False))
 
 
